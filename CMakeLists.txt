@@ -41,6 +41,7 @@ if(WHEELWEAR_SANITIZE)
 endif()
 
 # The layers, lowest first; each folder holds one library target and depends only on those above it.
+add_subdirectory(base)      # wheelwear_base: POSIX helpers (running a command)
 add_subdirectory(proto)     # wheelwear_proto: the only target with generated code
 add_subdirectory(sim)       # wheelwear_sim: physics, Eigen only
 add_subdirectory(storage)   # wheelwear_storage: SQLite, knows proto messages

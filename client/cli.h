@@ -43,5 +43,6 @@ void RegisterContactCommand(CLI::App& app);
 void RegisterGeometryCommands(CLI::App& app);
 void RegisterRunCommand(CLI::App& app);
 void RegisterJobCommands(CLI::App& app, const GlobalOptions& global);
+void RegisterSweepCommands(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace wheelwear::client

@@ -9,6 +9,7 @@
 #include <google/protobuf/util/time_util.h>
 #include <nlohmann/json.hpp>
 
+#include "client/call.h"
 #include "client/cli.h"
 #include "client/connection.h"
 #include "client/summary.h"
@@ -22,68 +23,6 @@ namespace wheelwear::client {
 namespace {
 
 namespace v1 = wheelwear::v1;
-
-template <class Request, class Response>
-using UnaryMethod = grpc::Status (v1::Wheelwear::Stub::*)(grpc::ClientContext*, const Request&,
-                                                          Response*);
-
-// The daemon, as the commands call it: every unary call with the CLI's --timeout.
-struct Call {
-  std::string address;
-  std::chrono::milliseconds timeout;
-  std::unique_ptr<v1::Wheelwear::Stub> stub;
-
-  template <class Request, class Response>
-  grpc::Status Try(UnaryMethod<Request, Response> method, const Request& request,
-                   Response* response) const {
-    grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() + timeout);
-    return (stub.get()->*method)(&context, request, response);
-  }
-
-  // The same; a failure ends the command (see Fail).
-  template <class Request, class Response>
-  Response Unary(UnaryMethod<Request, Response> method, const Request& request) const;
-};
-
-Call Connect(const GlobalOptions& global) {
-  Call c;
-  c.address = ResolveServerAddress(global.server);
-  c.timeout = std::chrono::milliseconds(static_cast<long>(global.timeout_s * 1000.0));
-  c.stub = v1::Wheelwear::NewStub(MakeChannel(c.address));
-  return c;
-}
-
-// INVALID_ARGUMENT and NOT_FOUND are the user's input (exit 2); the rest is the server (exit 3).
-[[noreturn]] void Fail(const Call& call, const grpc::Status& status) {
-  switch (status.error_code()) {
-    case grpc::StatusCode::INVALID_ARGUMENT:
-    case grpc::StatusCode::NOT_FOUND:
-    case grpc::StatusCode::FAILED_PRECONDITION:
-      throw CommandError{kExitUsage, status.error_message()};
-    default:
-      throw CommandError{kExitUnreachable, "server " + call.address + " unreachable or refused: " +
-                                               status.error_message()};
-  }
-}
-
-template <class Request, class Response>
-Response Call::Unary(UnaryMethod<Request, Response> method, const Request& request) const {
-  Response response;
-  if (grpc::Status s = Try(method, request, &response); !s.ok()) Fail(*this, s);
-  return response;
-}
-
-std::string StateName(v1::JobState state) {
-  std::string n = v1::JobState_Name(state);
-  const std::string prefix = "JOB_STATE_";
-  return n.rfind(prefix, 0) == 0 ? n.substr(prefix.size()) : n;
-}
-
-// The API numbers wheels from 1 in the simulation's order (LF, RF, LR, RR).
-const char* WheelName(v1::Wheel w) {
-  return w >= v1::WHEEL_LF && w <= v1::WHEEL_RR ? vehicle::WheelName(static_cast<int>(w) - 1) : "?";
-}
 
 // A profile named by a file next to the case (not a built-in) travels inline: the daemon cannot
 // read the client's files.
@@ -213,7 +152,7 @@ v1::JobState Watch(const GlobalOptions& global, const std::string& job_id, bool 
     }
     const grpc::Status status = reader->Finish();
     if (status.ok()) return final_state;
-    if (status.error_code() != grpc::StatusCode::UNAVAILABLE) Fail(call, status);
+    if (status.error_code() != grpc::StatusCode::UNAVAILABLE) call.Fail(status);
   }
   throw CommandError{kExitUnreachable, "server " + call.address + " went away while watching"};
 }
@@ -247,20 +186,10 @@ struct UploadOptions {
 
 struct ListOptions {
   std::string state;
+  std::string sweep;
   std::vector<std::string> labels;
   bool json = false;
 };
-
-void AddLabels(const std::vector<std::string>& labels,
-               google::protobuf::Map<std::string, std::string>* out) {
-  for (const auto& l : labels) {
-    const auto eq = l.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw CommandError{kExitUsage, "--label: expected key=value (got \"" + l + "\")"};
-    }
-    (*out)[l.substr(0, eq)] = l.substr(eq + 1);
-  }
-}
 
 }  // namespace
 
@@ -296,7 +225,7 @@ void RegisterJobCommands(CLI::App& app, const GlobalOptions& global) {
       if (s.error_code() == grpc::StatusCode::INVALID_ARGUMENT) {
         throw CommandError{kExitUsage, so->case_file + ": " + s.error_message()};
       }
-      Fail(call, s);
+      call.Fail(s);
     }
     if (so->json) {
       std::cout << nlohmann::json{{"job_id", job.job_id()}}.dump() << std::endl;
@@ -448,8 +377,11 @@ void RegisterJobCommands(CLI::App& app, const GlobalOptions& global) {
   auto* jobs = app.add_subcommand("jobs", "List jobs in the order they were submitted");
   jobs->add_option("--state", lo->state, "QUEUED, RUNNING, SUCCEEDED, FAILED, CANCELLED, STOPPED");
   jobs->add_option("--label", lo->labels, "key=value; all must match");
+  jobs->add_option("--sweep", lo->sweep, "only the jobs of this sweep");
   jobs->add_flag("--json", lo->json, "one JSON array");
-  jobs->footer("Example:\n  wheelwear jobs --state RUNNING --label fleet=ore");
+  jobs->footer(
+      "Example:\n  wheelwear jobs --state RUNNING --label fleet=ore\n"
+      "  wheelwear jobs --sweep s-0123456789ab --json");
   jobs->callback([&global, lo]() {
     v1::ListJobsRequest request;
     if (!lo->state.empty()) {
@@ -460,6 +392,7 @@ void RegisterJobCommands(CLI::App& app, const GlobalOptions& global) {
       request.set_state(state);
     }
     AddLabels(lo->labels, request.mutable_labels());
+    request.set_sweep_id(lo->sweep);
     Call call = Connect(global);
     nlohmann::json all = nlohmann::json::array();
     while (true) {
@@ -505,7 +438,7 @@ void RegisterJobCommands(CLI::App& app, const GlobalOptions& global) {
       if (s.error_code() == grpc::StatusCode::ALREADY_EXISTS) {
         throw CommandError{kExitUsage, s.error_message() + " (--overwrite replaces it)"};
       }
-      Fail(call, s);
+      call.Fail(s);
     }
     std::printf("%s  %s  %d points  %s\n", stored.name().c_str(), uo->kind.c_str(),
                 stored.y_m_size(), stored.content_hash().c_str());

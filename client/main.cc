@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   RegisterGeometryCommands(app);
   RegisterRunCommand(app);
   RegisterJobCommands(app, global);
+  RegisterSweepCommands(app, global);
 
   try {
     app.parse(argc, argv);

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <string>
 
+#include "server/slurm.h"
+
 namespace wheelwear::server {
 
 struct DaemonConfig {
@@ -12,6 +14,8 @@ struct DaemonConfig {
   std::filesystem::path data_dir = "var";
   std::filesystem::path port_file;  // empty: none
   int workers = 0;                  // jobs run at once; 0: one per core
+  std::string executor = "local";   // "local" or "slurm"
+  SlurmOptions slurm;               // for executor "slurm"
 };
 
 }  // namespace wheelwear::server

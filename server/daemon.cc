@@ -31,6 +31,14 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
   job_options.workers = config.workers > 0
                             ? config.workers
                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  job_options.executor = config.executor;
+  job_options.slurm = config.slurm;
+  if (job_options.slurm.work_dir.empty()) job_options.slurm.work_dir = config.data_dir / "slurm";
+  if (job_options.slurm.worker_binary.empty()) {
+    std::error_code ec;
+    job_options.slurm.worker_binary = std::filesystem::read_symlink("/proc/self/exe", ec);
+  }
+  job_options.slurm.work_dir = std::filesystem::absolute(job_options.slurm.work_dir);
   jobs_ = std::make_unique<JobManager>(database_.get(), job_options);
   service_ = std::make_unique<WheelwearService>(database_->schema_version(),
                                                 std::chrono::system_clock::now(), jobs_.get());
@@ -48,6 +56,11 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
   }
   server_->GetHealthCheckService()->SetServingStatus(true);
   spdlog::info("wheelweard listening on {} (port {})", config.listen_address, port_);
+  // Workers on other machines reach the daemon at its listening host and actual port; a
+  // wildcard host means loopback for workers on this machine (--slurm-worker-server otherwise).
+  std::string host = config.listen_address.substr(0, config.listen_address.rfind(':'));
+  if (host == "0.0.0.0" || host == "[::]" || host.empty()) host = "127.0.0.1";
+  jobs_->Start(host + ":" + std::to_string(port_));
 
   if (!config.port_file.empty()) {
     // Written whole, then renamed, so a reader never sees half a number.

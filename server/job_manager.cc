@@ -1,11 +1,15 @@
 #include "server/job_manager.h"
 
+#include <cmath>
 #include <random>
 
+#include <google/protobuf/util/json_util.h>
 #include <google/protobuf/util/time_util.h>
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include "jobspec/jobspec.h"
+#include "server/job_runner.h"
 #include "sim/profile/builtin.h"
 #include "storage/stores.h"
 
@@ -36,24 +40,109 @@ grpc::Status ToGrpc(const storage::Status& s) {
   }
 }
 
-std::string NewJobId() {
+std::string NewId(const char* prefix) {
   static std::mutex mu;
   static std::mt19937_64 rng{std::random_device{}()};
   std::lock_guard lock(mu);
   char id[24];
-  std::snprintf(id, sizeof id, "j-%012llx",
+  std::snprintf(id, sizeof id, "%s-%012llx", prefix,
                 static_cast<unsigned long long>(rng() & 0xffffffffffffULL));
   return id;
 }
 
-v1::Wheel WheelOf(int w) { return static_cast<v1::Wheel>(w + 1); }
+// A worker's bearer token: 128 bits from the system's random source.
+std::string NewToken() {
+  std::random_device rd;
+  std::string token;
+  for (int i = 0; i < 4; ++i) {
+    char part[9];
+    std::snprintf(part, sizeof part, "%08x", rd());
+    token += part;
+  }
+  return token;
+}
+
+bool SameToken(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;  // no early exit: the time taken tells nothing of the token
+  for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+// A whole number as a JSON integer (so that integer fields such as track.seed take it, and its
+// label reads "2", not "2.0"); any other as it is.
+nlohmann::json Number(double x) {
+  if (std::floor(x) == x && std::abs(x) < 9.0e15) return static_cast<std::int64_t>(x);
+  return x;
+}
+
+// The values one sweep parameter takes, as JSON; empty on success, else the reason.
+std::optional<std::string> ParameterValues(const v1::SweepParameter& p, size_t limit,
+                                           std::vector<nlohmann::json>* out) {
+  if (p.values().values_size() > 0) {
+    for (const auto& v : p.values().values()) {
+      std::string text;
+      if (!google::protobuf::util::MessageToJsonString(v, &text).ok()) return "values: unreadable";
+      nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+      if (j.is_number()) j = Number(j.get<double>());
+      if (!j.is_number() && !j.is_string() && !j.is_boolean()) {
+        return "values: must be numbers, strings or booleans (got " + text + ")";
+      }
+      out->push_back(std::move(j));
+    }
+    return std::nullopt;
+  }
+  const auto& r = p.range();
+  if (!(r.step() > 0)) {
+    return "range.step: must be > 0 (got " + std::to_string(r.step()) + "); give values or a range";
+  }
+  if (!(r.stop() >= r.start())) return "range.stop: must not be below range.start";
+  const double n = std::floor((r.stop() - r.start()) / r.step() + 1e-9) + 1;
+  if (n > static_cast<double>(limit)) {
+    return "range: " + std::to_string(static_cast<long long>(n)) +
+           " values, more than the limit of " + std::to_string(limit);
+  }
+  for (int i = 0; i < static_cast<int>(n); ++i) {
+    // To 12 significant digits: 0.1 + 2 x 0.1 is 0.3 here, not 0.30000000000000004.
+    char text[32];
+    std::snprintf(text, sizeof text, "%.12g", r.start() + i * r.step());
+    out->push_back(Number(std::strtod(text, nullptr)));
+  }
+  return std::nullopt;
+}
+
+// Sets the dotted `path` of a JSON object, making objects on the way.
+void SetPath(nlohmann::json* root, const std::string& path, const nlohmann::json& value) {
+  nlohmann::json* node = root;
+  size_t start = 0;
+  while (true) {
+    const size_t dot = path.find('.', start);
+    const std::string key = path.substr(start, dot - start);
+    if (dot == std::string::npos) {
+      (*node)[key] = value;
+      return;
+    }
+    if (!(*node)[key].is_object()) (*node)[key] = nlohmann::json::object();
+    node = &(*node)[key];
+    start = dot + 1;
+  }
+}
+
+std::string LabelText(const nlohmann::json& v) {
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
+std::string NewJobId() { return NewId("j"); }
 
 }  // namespace
 
 JobManager::JobManager(storage::Database* db, const JobManagerOptions& options)
     : db_(db), options_(options) {
-  // Jobs left by an earlier run: queued ones are queued again; a running one cannot resume yet
-  // (no checkpoints), so it is failed with that reason.
+  if (options_.executor == "slurm") slurm_ = std::make_unique<Slurm>(options_.slurm);
+  // Jobs left by an earlier run. Queued ones are queued again. Those handed to Slurm are followed
+  // again where they are (their workers retry their reports until the daemon is back). A job
+  // that ran in a local worker cannot resume yet (no checkpoints), so it is failed with that
+  // reason.
   storage::JobStore jobs(db_);
   for (v1::JobState state : {v1::JOB_STATE_QUEUED, v1::JOB_STATE_RUNNING}) {
     storage::JobFilter f;
@@ -65,20 +154,39 @@ JobManager::JobManager(storage::Database* db, const JobManagerOptions& options)
       std::uint64_t seq = 0;
       storage::EventLog(db_).LastSeq(j.job_id(), &seq);
       last_seq_[j.job_id()] = seq;
-      if (state == v1::JOB_STATE_QUEUED) {
+      storage::ExecutorJob record;
+      const bool handed =
+          storage::ExecutorStore(db_).Get(j.job_id(), &record).ok() && !record.external_id.empty();
+      if (handed && slurm_ != nullptr) {
+        handed_.insert(j.job_id());
+      } else if (state == v1::JOB_STATE_QUEUED) {
         queue_.push_back(j.job_id());
       } else {
-        const std::string why =
-            "the daemon stopped while the job ran; resuming from checkpoints is not available yet";
-        jobs.SetState(j.job_id(), v1::JOB_STATE_FAILED, why, NowMs());
-        v1::JobEvent e;
-        e.mutable_state()->set_state(v1::JOB_STATE_FAILED);
-        e.mutable_state()->set_reason(why);
-        Emit(j.job_id(), e);
+        ChangeState(j.job_id(), v1::JOB_STATE_FAILED,
+                    handed
+                        ? "the daemon restarted with an executor other than the one running the job"
+                        : "the daemon stopped while the job ran; resuming from checkpoints is not "
+                          "available yet");
       }
     }
   }
-  for (int i = 0; i < std::max(1, options_.workers); ++i) workers_.emplace_back([this] { Work(); });
+}
+
+void JobManager::Start(const std::string& daemon_address) {
+  std::lock_guard lock(mu_);
+  if (!workers_.empty() || stopping_) return;
+  if (slurm_ != nullptr) {
+    SlurmOptions o = options_.slurm;
+    if (o.server_address.empty()) o.server_address = daemon_address;
+    slurm_ = std::make_unique<Slurm>(o);
+    spdlog::info("executor slurm: workers run {} and report to {}", o.worker_binary.string(),
+                 o.server_address);
+    workers_.emplace_back([this] { Dispatch(); });
+  } else {
+    for (int i = 0; i < std::max(1, options_.workers); ++i) {
+      workers_.emplace_back([this] { Work(); });
+    }
+  }
 }
 
 JobManager::~JobManager() { Shutdown(); }
@@ -158,6 +266,45 @@ void JobManager::Emit(const std::string& job_id, v1::JobEvent event) {
   event_cv_.notify_all();
 }
 
+void JobManager::Ingest(const std::string& id, const v1::JobEvent& e) {
+  switch (e.event_case()) {
+    case v1::JobEvent::kProgress:
+      storage::JobStore(db_).SetProgress(id, e.progress().fraction());
+      break;
+    case v1::JobEvent::kSnapshot:
+      storage::SnapshotStore(db_).Put(id, e.snapshot());
+      break;
+    case v1::JobEvent::kResult:
+      storage::ResultStore(db_).Put(id, e.result());
+      break;
+    case v1::JobEvent::kState: {
+      const v1::JobState state = e.state().state();
+      if (state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_STOPPED) {
+        storage::JobStore(db_).SetProgress(id, 1.0);
+      }
+      storage::JobStore(db_).SetState(id, state, e.state().reason(), NowMs());
+      if (Terminal(state)) {
+        cancel_requested_.erase(id);
+        handed_.erase(id);
+        ended_in_slurm_.erase(id);
+      }
+      spdlog::info("job {} {}{}", id, storage::JobStateName(state),
+                   e.state().reason().empty() ? "" : ": " + e.state().reason());
+      break;
+    }
+    default:
+      break;
+  }
+  Emit(id, e);
+}
+
+void JobManager::ChangeState(const std::string& id, v1::JobState state, const std::string& reason) {
+  v1::JobEvent e;
+  e.mutable_state()->set_state(state);
+  e.mutable_state()->set_reason(reason);
+  Ingest(id, e);
+}
+
 void JobManager::Work() {
   while (true) {
     std::string id;
@@ -169,13 +316,13 @@ void JobManager::Work() {
       queue_.pop_front();
       ++running_;
     }
-    RunJob(id);
+    RunLocal(id);
     std::lock_guard lock(mu_);
     --running_;
   }
 }
 
-void JobManager::RunJob(const std::string& id) {
+void JobManager::RunLocal(const std::string& id) {
   v1::Job job;
   simulation::Case c;
   {
@@ -185,93 +332,26 @@ void JobManager::RunJob(const std::string& id) {
   const std::optional<std::string> invalid = jobspec::ToCase(job.spec(), Profiles(), &c);
   {
     std::lock_guard lock(mu_);
-    storage::JobStore jobs(db_);
     // Cancelled (or deleted) while its spec was being read: a queued job's cancellation is final.
-    if (!jobs.Get(id, &job).ok() || job.state() != v1::JOB_STATE_QUEUED) return;
+    if (!storage::JobStore(db_).Get(id, &job).ok() || job.state() != v1::JOB_STATE_QUEUED) return;
     if (cancel_requested_.count(id) != 0) return;
-    if (const auto& error = invalid) {
-      jobs.SetState(id, v1::JOB_STATE_FAILED, *error, NowMs());
-      v1::JobEvent e;
-      e.mutable_state()->set_state(v1::JOB_STATE_FAILED);
-      e.mutable_state()->set_reason(*error);
-      Emit(id, e);
-      return;
-    }
-    jobs.SetState(id, v1::JOB_STATE_RUNNING, "", NowMs());
-    v1::JobEvent e;
-    e.mutable_state()->set_state(v1::JOB_STATE_RUNNING);
-    Emit(id, e);
-    spdlog::info("job {} RUNNING", id);
+    if (invalid) return ChangeState(id, v1::JOB_STATE_FAILED, *invalid);
+    ChangeState(id, v1::JOB_STATE_RUNNING, "");
   }
-  const auto start = std::chrono::steady_clock::now();
-  int changes[4] = {0, 0, 0, 0};
-  double reported_t = -1;
-  auto progress = [&](double t, double fraction) {
+  const JobRunOutcome outcome = RunJob(c, [&](v1::JobEvent e) {
     std::lock_guard lock(mu_);
     if (stopping_ || cancel_requested_.count(id) != 0) return false;
-    if (t <= reported_t) return true;  // the end of the run reports its last point again
-    reported_t = t;
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    v1::JobEvent e;
-    auto* p = e.mutable_progress();
-    p->set_simulated_time_s(t);
-    p->set_distance_m(t * c.vehicle.speed_m_per_s);
-    p->set_fraction(fraction);
-    p->set_eta_s(fraction > 0 ? wall * (1 - fraction) / fraction : 0);
-    p->mutable_profile_changes()->set_lf(static_cast<std::uint32_t>(changes[0]));
-    p->mutable_profile_changes()->set_rf(static_cast<std::uint32_t>(changes[1]));
-    p->mutable_profile_changes()->set_lr(static_cast<std::uint32_t>(changes[2]));
-    p->mutable_profile_changes()->set_rr(static_cast<std::uint32_t>(changes[3]));
-    Emit(id, e);
-    storage::JobStore(db_).SetProgress(id, fraction);
+    Ingest(id, e);
     return true;
-  };
-  auto snapshot = [&](const simulation::ProfileSnapshot& s) {
-    changes[s.wheel] = s.sequence;
-    v1::ProfileSnapshot ps;
-    ps.set_wheel(WheelOf(s.wheel));
-    ps.set_sequence(static_cast<std::uint32_t>(s.sequence));
-    ps.set_simulated_time_s(s.simulated_time_s);
-    ps.set_distance_m(s.distance_m);
-    ps.set_wear_volume_m3(s.wear_volume_m3);
-    for (double y : s.profile.y_m) ps.add_y_m(y);
-    for (double z : s.profile.z_m) ps.add_z_m(z);
-    std::lock_guard lock(mu_);
-    storage::SnapshotStore(db_).Put(id, ps);
-    v1::JobEvent e;
-    *e.mutable_snapshot() = ps;
-    Emit(id, e);
-  };
-  const simulation::CaseResult r = simulation::RunCase(c, progress, 0.5, snapshot);
-
-  const v1::Result result = jobspec::ToResult(r, !c.dynamics_only);
+  });
   std::lock_guard lock(mu_);
-  if (r.reason == "cancelled" && stopping_ && cancel_requested_.count(id) == 0) {
+  if (outcome.cancelled && stopping_ && cancel_requested_.count(id) == 0) {
     // Interrupted by the daemon's shutdown, not by a user: the job stays RUNNING in the
     // database and the next start deals with it as with a crash.
     spdlog::info("job {} interrupted by shutdown", id);
     return;
   }
-  const bool cancelled = r.reason == "cancelled";
-  const v1::JobState state = cancelled                 ? v1::JOB_STATE_CANCELLED
-                             : r.status == "completed" ? v1::JOB_STATE_SUCCEEDED
-                                                       : v1::JOB_STATE_STOPPED;
-  if (!cancelled) {
-    storage::ResultStore(db_).Put(id, result);
-    v1::JobEvent e;
-    *e.mutable_result() = result;
-    Emit(id, e);
-  }
-  storage::JobStore(db_).SetProgress(id, cancelled ? job.progress() : 1.0);
-  storage::JobStore(db_).SetState(id, state, r.reason, NowMs());
-  v1::JobEvent e;
-  e.mutable_state()->set_state(state);
-  e.mutable_state()->set_reason(r.reason);
-  Emit(id, e);
-  cancel_requested_.erase(id);
-  spdlog::info("job {} {}{}", id, storage::JobStateName(state),
-               r.reason.empty() ? "" : ": " + r.reason);
+  for (const auto& e : outcome.final_events) Ingest(id, e);
 }
 
 grpc::Status JobManager::Get(const std::string& job_id, v1::Job* job) {
@@ -283,6 +363,7 @@ grpc::Status JobManager::List(const v1::ListJobsRequest& request, v1::ListJobsRe
   storage::JobFilter f;
   f.state = request.state();
   for (const auto& [k, v] : request.labels()) f.labels[k] = v;
+  if (!request.sweep_id().empty()) f.labels["sweep"] = request.sweep_id();
   f.created_after_ms =
       google::protobuf::util::TimeUtil::TimestampToMilliseconds(request.created_after());
   const int size = request.page_size() > 0 ? std::min(request.page_size(), 1000) : 100;
@@ -301,23 +382,30 @@ grpc::Status JobManager::List(const v1::ListJobsRequest& request, v1::ListJobsRe
 }
 
 grpc::Status JobManager::Cancel(const std::string& job_id, v1::Job* job) {
-  std::lock_guard lock(mu_);
-  storage::JobStore jobs(db_);
-  if (storage::Status s = jobs.Get(job_id, job); !s.ok()) return ToGrpc(s);
-  if (Terminal(job->state())) return grpc::Status::OK;
-  cancel_requested_.insert(job_id);
-  if (job->state() == v1::JOB_STATE_QUEUED) {
-    queue_.erase(std::remove(queue_.begin(), queue_.end(), job_id), queue_.end());
-    jobs.SetState(job_id, v1::JOB_STATE_CANCELLED, "cancelled", NowMs());
-    v1::JobEvent e;
-    e.mutable_state()->set_state(v1::JOB_STATE_CANCELLED);
-    e.mutable_state()->set_reason("cancelled");
-    Emit(job_id, e);
-    cancel_requested_.erase(job_id);
-    spdlog::info("job {} CANCELLED", job_id);
+  std::string slurm_id;
+  {
+    std::lock_guard lock(mu_);
+    storage::JobStore jobs(db_);
+    if (storage::Status s = jobs.Get(job_id, job); !s.ok()) return ToGrpc(s);
+    if (Terminal(job->state())) return grpc::Status::OK;
+    cancel_requested_.insert(job_id);
+    storage::ExecutorJob record;
+    const bool handed =
+        handed_.count(job_id) != 0 && storage::ExecutorStore(db_).Get(job_id, &record).ok();
+    if (job->state() == v1::JOB_STATE_QUEUED || handed) {
+      // Not started, or run by Slurm, which is told below: ended here and now. A local running
+      // job stops at its next progress report (every 0.5 s of simulated time).
+      queue_.erase(std::remove(queue_.begin(), queue_.end(), job_id), queue_.end());
+      ChangeState(job_id, v1::JOB_STATE_CANCELLED, "cancelled");
+      if (handed) slurm_id = record.external_id;
+    }
+    if (storage::Status s = jobs.Get(job_id, job); !s.ok()) return ToGrpc(s);
   }
-  // A running job stops at its next progress report (every 0.5 s of simulated time).
-  return ToGrpc(jobs.Get(job_id, job));
+  if (!slurm_id.empty()) {
+    std::string error;
+    if (!slurm_->Cancel(slurm_id, &error)) spdlog::warn("job {}: {}", job_id, error);
+  }
+  return grpc::Status::OK;
 }
 
 grpc::Status JobManager::Result(const std::string& job_id, v1::Result* result) {
@@ -489,6 +577,341 @@ grpc::Status JobManager::DeleteProfile(const std::string& name) {
             "profile " + name + " is used by job " + *job + ", which has not ended"};
   }
   return ToGrpc(storage::ProfileStore(db_).Delete(name));
+}
+
+grpc::Status JobManager::SubmitSweep(const v1::SubmitSweepRequest& request, v1::Sweep* sweep) {
+  const size_t limit = request.max_jobs() > 0
+                           ? std::min<size_t>(request.max_jobs(), options_.max_sweep_jobs)
+                           : options_.max_sweep_jobs;
+  // Every combination, the first parameter varying slowest.
+  std::vector<std::vector<nlohmann::json>> values;
+  std::set<std::string> paths;
+  double combinations = 1;
+  for (int i = 0; i < request.parameters_size(); ++i) {
+    const auto& p = request.parameters(i);
+    const std::string field = "parameters[" + std::to_string(i) + "]";
+    if (p.path().empty()) return {grpc::StatusCode::INVALID_ARGUMENT, field + ".path: is empty"};
+    if (p.path() == "sweep" || !paths.insert(p.path()).second) {
+      return {grpc::StatusCode::INVALID_ARGUMENT,
+              field + ".path: \"" + p.path() + "\" is given twice or is reserved"};
+    }
+    values.emplace_back();
+    if (auto error = ParameterValues(p, limit, &values.back())) {
+      return {grpc::StatusCode::INVALID_ARGUMENT, field + "." + *error};
+    }
+    combinations *= static_cast<double>(values.back().size());
+  }
+  if (combinations > static_cast<double>(limit)) {
+    return {grpc::StatusCode::INVALID_ARGUMENT,
+            "parameters: " + std::to_string(static_cast<long long>(combinations)) +
+                " combinations, more than the limit of " + std::to_string(limit)};
+  }
+  std::string base_text;
+  google::protobuf::util::JsonPrintOptions print;
+  print.preserve_proto_field_names = true;
+  if (!google::protobuf::util::MessageToJsonString(request.base(), &base_text, print).ok()) {
+    return {grpc::StatusCode::INVALID_ARGUMENT, "base: cannot be written as JSON"};
+  }
+  const nlohmann::json base = nlohmann::json::parse(base_text);
+  const std::string sweep_id = NewId("s");
+  std::vector<v1::Job> jobs;
+  const auto lookup = Profiles();
+  std::vector<size_t> at(values.size(), 0);
+  for (size_t n = 0; n < static_cast<size_t>(combinations); ++n) {
+    nlohmann::json spec_json = base;
+    v1::Job job;
+    *job.mutable_labels() = request.labels();
+    (*job.mutable_labels())["sweep"] = sweep_id;
+    std::string what;
+    for (size_t k = 0; k < values.size(); ++k) {
+      const auto& v = values[k][at[k]];
+      SetPath(&spec_json, request.parameters(static_cast<int>(k)).path(), v);
+      (*job.mutable_labels())[request.parameters(static_cast<int>(k)).path()] = LabelText(v);
+      what += (what.empty() ? "" : ", ") + request.parameters(static_cast<int>(k)).path() + "=" +
+              LabelText(v);
+    }
+    const std::string field = "combination " + std::to_string(n) + " (" + what + "): ";
+    if (auto error = jobspec::ParseCaseJson(spec_json.dump(), job.mutable_spec())) {
+      return {grpc::StatusCode::INVALID_ARGUMENT, field + *error};
+    }
+    simulation::Case c;
+    if (auto error = jobspec::ToCase(job.spec(), lookup, &c)) {
+      return {grpc::StatusCode::INVALID_ARGUMENT, field + "spec." + *error};
+    }
+    job.set_job_id(NewJobId());
+    jobs.push_back(std::move(job));
+    for (size_t k = values.size(); k-- > 0;) {  // the odometer
+      if (++at[k] < values[k].size()) break;
+      at[k] = 0;
+    }
+  }
+
+  std::lock_guard lock(mu_);
+  if (stopping_) return {grpc::StatusCode::UNAVAILABLE, "the daemon is shutting down"};
+  if (queue_.size() + jobs.size() > options_.max_queue) {
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+            "the queue cannot take " + std::to_string(jobs.size()) + " more jobs (" +
+                std::to_string(queue_.size()) + " of " + std::to_string(options_.max_queue) +
+                " queued)"};
+  }
+  std::string existing;
+  const storage::Status created = db_->Transaction("creating sweep " + sweep_id, [&] {
+    storage::Status st =
+        storage::SweepStore(db_).Create(sweep_id, request, jobs, NowMs(), &existing);
+    if (!st.ok()) return st;
+    for (const auto& j : jobs) {
+      last_seq_[j.job_id()] = 0;
+      v1::JobEvent e;
+      e.mutable_state()->set_state(v1::JOB_STATE_QUEUED);
+      Emit(j.job_id(), e);
+    }
+    return st;
+  });
+  if (created.code() == storage::Status::Code::kAlreadyExists) {
+    for (const auto& j : jobs) last_seq_.erase(j.job_id());
+    return GetSweepLocked(existing, sweep);  // idempotent
+  }
+  if (!created.ok()) {
+    for (const auto& j : jobs) last_seq_.erase(j.job_id());
+    return ToGrpc(created);
+  }
+  for (const auto& j : jobs) queue_.push_back(j.job_id());
+  spdlog::info("sweep {} QUEUED with {} jobs", sweep_id, jobs.size());
+  work_cv_.notify_all();
+  return GetSweepLocked(sweep_id, sweep);
+}
+
+grpc::Status JobManager::GetSweep(const std::string& sweep_id, v1::Sweep* sweep) {
+  std::lock_guard lock(mu_);
+  return GetSweepLocked(sweep_id, sweep);
+}
+
+grpc::Status JobManager::GetSweepLocked(const std::string& sweep_id, v1::Sweep* sweep) {
+  v1::SubmitSweepRequest request;
+  std::int64_t created_ms = 0;
+  std::vector<std::string> ids;
+  if (storage::Status s = storage::SweepStore(db_).Get(sweep_id, &request, &created_ms, &ids);
+      !s.ok()) {
+    return ToGrpc(s);
+  }
+  sweep->set_sweep_id(sweep_id);
+  *sweep->mutable_created_at() =
+      google::protobuf::util::TimeUtil::MillisecondsToTimestamp(created_ms);
+  for (const auto& p : request.parameters()) sweep->add_parameter_paths(p.path());
+  double progress = 0;
+  for (const auto& id : ids) {
+    v1::Job job;
+    if (!storage::JobStore(db_).Get(id, &job).ok()) continue;  // deleted since
+    sweep->add_job_ids(id);
+    v1::SweepJob* sj = sweep->add_jobs();
+    sj->set_job_id(id);
+    sj->set_state(job.state());
+    sj->set_progress(job.progress());
+    sj->set_error(job.error());
+    for (const auto& p : request.parameters()) {
+      const auto it = job.labels().find(p.path());
+      if (it != job.labels().end()) (*sj->mutable_values())[p.path()] = it->second;
+    }
+    v1::Result result;
+    if (storage::ResultStore(db_).Get(id, &result).ok()) *sj->mutable_wheels() = result.wheels();
+    ++(*sweep->mutable_state_counts())[storage::JobStateName(job.state())];
+    progress += job.progress();
+  }
+  sweep->set_progress(sweep->jobs_size() > 0 ? progress / sweep->jobs_size() : 0);
+  return grpc::Status::OK;
+}
+
+grpc::Status JobManager::Authorize(const std::string& job_id, const std::string& token,
+                                   storage::ExecutorJob* record) {
+  // The same answer for an unknown job and a wrong token: a caller learns nothing of either.
+  if (token.empty() || !storage::ExecutorStore(db_).Get(job_id, record).ok() ||
+      !SameToken(token, record->token)) {
+    return {grpc::StatusCode::UNAUTHENTICATED,
+            "no valid worker token for job " + job_id + " (authorization: Bearer <token>)"};
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status JobManager::StartWork(const std::string& token, const v1::StartWorkRequest& request,
+                                   v1::StartWorkResponse* response) {
+  std::lock_guard lock(mu_);
+  storage::ExecutorJob record;
+  if (grpc::Status s = Authorize(request.job_id(), token, &record); !s.ok()) return s;
+  const std::string& id = request.job_id();
+  v1::Job job;
+  if (storage::Status s = storage::JobStore(db_).Get(id, &job); !s.ok()) return ToGrpc(s);
+  if (Terminal(job.state())) {
+    response->set_run(false);
+    response->set_reason(std::string("the job is ") + storage::JobStateName(job.state()));
+    return grpc::Status::OK;
+  }
+  // A worker starting again (Slurm requeued its task) starts the job from the beginning; its
+  // events are numbered afresh.
+  storage::ExecutorStore(db_).SetReportedSeq(id, 0);
+  if (job.state() == v1::JOB_STATE_QUEUED) ChangeState(id, v1::JOB_STATE_RUNNING, "");
+  if (storage::Status s = storage::JobStore(db_).Get(id, &job); !s.ok()) return ToGrpc(s);
+  // Stored profiles travel inline: the worker has no database.
+  for (v1::ProfileRef* ref :
+       {job.mutable_spec()->mutable_wheel_profile(), job.mutable_spec()->mutable_rail_profile()}) {
+    if (ref->ref_case() != v1::ProfileRef::kName || profile::BuiltinProfile(ref->name())) continue;
+    v1::Profile stored;
+    if (storage::Status s = storage::ProfileStore(db_).Get(ref->name(), &stored); !s.ok()) {
+      ChangeState(id, v1::JOB_STATE_FAILED, "spec: " + s.message());
+      response->set_run(false);
+      response->set_reason(s.message());
+      return grpc::Status::OK;
+    }
+    *ref->mutable_inline_() = stored;
+  }
+  response->set_run(true);
+  *response->mutable_job() = job;
+  return grpc::Status::OK;
+}
+
+grpc::Status JobManager::ReportWork(const std::string& token, const v1::ReportWorkRequest& request,
+                                    v1::ReportWorkResponse* response) {
+  std::lock_guard lock(mu_);
+  storage::ExecutorJob record;
+  const std::string& id = request.job_id();
+  if (grpc::Status s = Authorize(id, token, &record); !s.ok()) return s;
+  if (request.first_worker_seq() == 0) {
+    return {grpc::StatusCode::INVALID_ARGUMENT, "first_worker_seq: worker events count from 1"};
+  }
+  const std::uint64_t last =
+      request.first_worker_seq() + static_cast<std::uint64_t>(request.events_size()) - 1;
+  response->set_acknowledged_worker_seq(last);
+  v1::Job job;
+  if (storage::Status s = storage::JobStore(db_).Get(id, &job); !s.ok()) return ToGrpc(s);
+  if (Terminal(job.state())) {
+    response->set_cancel(true);  // cancelled (or ended) here: the worker's reports are moot
+    return grpc::Status::OK;
+  }
+  // One transaction per batch: its events and the count of those taken in commit together, so
+  // a batch sent again after a lost answer is never taken in twice.
+  const storage::Status s = db_->Transaction("taking in the reports of " + id, [&] {
+    std::uint64_t seq = request.first_worker_seq();
+    for (const auto& e : request.events()) {
+      const bool fresh = seq++ > record.reported_seq;
+      // Only the end of the run is the worker's to say; RUNNING was set by StartWork.
+      const bool own = e.event_case() != v1::JobEvent::kState || Terminal(e.state().state());
+      if (fresh && own) Ingest(id, e);
+    }
+    return storage::ExecutorStore(db_).SetReportedSeq(id, std::max(last, record.reported_seq));
+  });
+  if (!s.ok()) return ToGrpc(s);
+  response->set_cancel(cancel_requested_.count(id) != 0);
+  return grpc::Status::OK;
+}
+
+void JobManager::Dispatch() {
+  while (true) {
+    std::vector<std::string> take;
+    {
+      std::unique_lock lock(mu_);
+      work_cv_.wait_for(lock, options_.slurm_poll_interval,
+                        [this] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      take.assign(queue_.begin(), queue_.end());
+      queue_.clear();
+    }
+    if (!take.empty()) SubmitToSlurm(std::move(take));
+    ReconcileWithSlurm();
+  }
+}
+
+void JobManager::SubmitToSlurm(std::vector<std::string> ids) {
+  std::vector<SlurmTask> tasks;
+  {
+    std::lock_guard lock(mu_);
+    for (const auto& id : ids) {
+      v1::Job job;
+      if (!storage::JobStore(db_).Get(id, &job).ok() || job.state() != v1::JOB_STATE_QUEUED)
+        continue;
+      SlurmTask t{id, NewToken()};
+      if (storage::Status s = storage::ExecutorStore(db_).Put(id, "slurm", t.token, NowMs());
+          !s.ok()) {
+        ChangeState(id, v1::JOB_STATE_FAILED, s.message());
+        continue;
+      }
+      tasks.push_back(std::move(t));
+    }
+  }
+  if (tasks.empty()) return;
+  std::vector<std::string> slurm_ids;
+  std::string error;
+  const bool ok = slurm_->Submit(tasks, &slurm_ids, &error);
+  std::vector<std::string> to_cancel;
+  {
+    std::lock_guard lock(mu_);
+    for (size_t i = 0; i < tasks.size(); ++i) {
+      const std::string& id = tasks[i].job_id;
+      v1::Job job;
+      if (!storage::JobStore(db_).Get(id, &job).ok()) continue;
+      if (!ok) {
+        if (!Terminal(job.state())) ChangeState(id, v1::JOB_STATE_FAILED, error);
+        continue;
+      }
+      storage::ExecutorStore(db_).SetExternalId(id, slurm_ids[i]);
+      if (Terminal(job.state())) {
+        to_cancel.push_back(slurm_ids[i]);  // cancelled while sbatch ran
+        continue;
+      }
+      handed_.insert(id);
+      spdlog::info("job {} handed to Slurm as {}", id, slurm_ids[i]);
+    }
+  }
+  for (const auto& sid : to_cancel) {
+    if (!slurm_->Cancel(sid, &error)) spdlog::warn("{}", error);
+  }
+}
+
+void JobManager::ReconcileWithSlurm() {
+  {
+    std::lock_guard lock(mu_);
+    if (handed_.empty()) return;
+  }
+  std::map<std::string, SlurmJobStatus> known;
+  std::string error;
+  if (!slurm_->Query(&known, &error)) {
+    spdlog::warn("{}; retrying", error);
+    return;
+  }
+  // A worker reports the end of its job before it exits; give that report a moment to arrive
+  // before taking Slurm's word that the worker ended without one.
+  constexpr auto kGrace = std::chrono::seconds(3);
+  constexpr std::int64_t kUnknownAfterMs = 15000;
+  const auto now = std::chrono::steady_clock::now();
+  std::lock_guard lock(mu_);
+  const std::set<std::string> handed = handed_;
+  for (const auto& id : handed) {
+    storage::ExecutorJob record;
+    v1::Job job;
+    if (!storage::ExecutorStore(db_).Get(id, &record).ok() ||
+        !storage::JobStore(db_).Get(id, &job).ok() || Terminal(job.state())) {
+      handed_.erase(id);
+      continue;
+    }
+    const auto it = known.find(record.external_id);
+    std::string what;
+    if (it == known.end()) {
+      if (NowMs() - record.submitted_at_ms < kUnknownAfterMs) continue;
+      what = "Slurm no longer knows its job " + record.external_id;
+    } else if (Slurm::Ended(it->second.state)) {
+      what = "its Slurm job " + record.external_id + " ended " + it->second.state + " (exit code " +
+             it->second.exit_code + ", reason " + it->second.reason + ")";
+    } else {
+      ended_in_slurm_.erase(id);
+      continue;
+    }
+    const auto first = ended_in_slurm_.emplace(id, now).first->second;
+    if (now - first < kGrace) continue;
+    if (it != known.end() && it->second.state == "CANCELLED") {
+      ChangeState(id, v1::JOB_STATE_CANCELLED,
+                  "cancelled in Slurm (job " + record.external_id + ")");
+    } else {
+      ChangeState(id, v1::JOB_STATE_FAILED, "the worker stopped before the job ended: " + what);
+    }
+  }
 }
 
 size_t JobManager::queue_length() {

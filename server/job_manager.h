@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <deque>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -18,7 +19,9 @@
 #include <grpcpp/support/status.h>
 
 #include "jobspec/jobspec.h"
+#include "server/slurm.h"
 #include "storage/database.h"
+#include "storage/stores.h"
 #include "wheelwear/v1/job.pb.h"
 #include "wheelwear/v1/service.pb.h"
 
@@ -27,6 +30,11 @@ namespace wheelwear::server {
 struct JobManagerOptions {
   int workers = 2;
   size_t max_queue = 1000;
+  size_t max_sweep_jobs = 1000;
+  // "local": the pool of `workers` threads; "slurm": every job goes to Slurm as an array task.
+  std::string executor = "local";
+  SlurmOptions slurm;
+  std::chrono::milliseconds slurm_poll_interval{1000};
 };
 
 class JobManager {
@@ -35,6 +43,10 @@ class JobManager {
   ~JobManager();
   JobManager(const JobManager&) = delete;
   JobManager& operator=(const JobManager&) = delete;
+
+  // Starts the workers (or the Slurm dispatcher, whose workers report to `daemon_address` unless
+  // the Slurm options name another address). Jobs submitted before wait in the queue.
+  void Start(const std::string& daemon_address);
 
   grpc::Status Submit(const v1::SubmitJobRequest& request, v1::Job* job);
   grpc::Status Get(const std::string& job_id, v1::Job* job);
@@ -58,6 +70,16 @@ class JobManager {
                             v1::ListProfilesResponse* response);
   grpc::Status DeleteProfile(const std::string& name);
 
+  // A sweep: one job per combination of the parameters' values, all created at once.
+  grpc::Status SubmitSweep(const v1::SubmitSweepRequest& request, v1::Sweep* sweep);
+  grpc::Status GetSweep(const std::string& sweep_id, v1::Sweep* sweep);
+
+  // The worker protocol of executors other than local; `token` is the bearer token of the call.
+  grpc::Status StartWork(const std::string& token, const v1::StartWorkRequest& request,
+                         v1::StartWorkResponse* response);
+  grpc::Status ReportWork(const std::string& token, const v1::ReportWorkRequest& request,
+                          v1::ReportWorkResponse* response);
+
   // Stops taking jobs, asks running ones to stop, waits for the workers.
   void Shutdown();
 
@@ -66,9 +88,22 @@ class JobManager {
 
  private:
   void Work();
-  void RunJob(const std::string& job_id);
+  void RunLocal(const std::string& job_id);
+  // The Slurm executor's loop: submit queued jobs, follow them, settle those whose worker died.
+  void Dispatch();
+  void SubmitToSlurm(std::vector<std::string> job_ids);
+  void ReconcileWithSlurm();
   // Appends one event of a job (its seq assigned here) and wakes the watchers.
   void Emit(const std::string& job_id, v1::JobEvent event);
+  // Takes in one event of a running job, storing what it carries (progress, snapshot, result,
+  // state), then emits it. Called with mu_ held.
+  void Ingest(const std::string& job_id, const v1::JobEvent& event);
+  // Moves a job to `state` with `reason` (a state event, ingested). Called with mu_ held.
+  void ChangeState(const std::string& job_id, v1::JobState state, const std::string& reason);
+  grpc::Status GetSweepLocked(const std::string& sweep_id, v1::Sweep* sweep);
+  // The token check of the worker protocol. Called with mu_ held.
+  grpc::Status Authorize(const std::string& job_id, const std::string& token,
+                         storage::ExecutorJob* record);
   bool Terminal(v1::JobState state) const;
   // Profile lookup for jobspec::ToCase; call without mu_ held.
   jobspec::ProfileLookup Profiles();
@@ -86,6 +121,11 @@ class JobManager {
   int running_ = 0;
   bool stopping_ = false;
   std::vector<std::thread> workers_;
+  // Slurm executor: jobs handed over and not ended, and when each was first seen ended in Slurm
+  // while not ended here (its worker died before reporting the end).
+  std::unique_ptr<Slurm> slurm_;
+  std::set<std::string> handed_;
+  std::map<std::string, std::chrono::steady_clock::time_point> ended_in_slurm_;
 };
 
 }  // namespace wheelwear::server

@@ -3,11 +3,14 @@
 
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include "server/daemon.h"
+#include "server/worker.h"
 #include "wheelwear/version.h"
 
 int main(int argc, char** argv) {
@@ -21,7 +24,8 @@ int main(int argc, char** argv) {
   app.add_option("--listen", config.listen_address,
                  "host:port to listen on; port 0 picks a free one. Listens on loopback unless told "
                  "otherwise")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_option("--data-dir", config.data_dir,
                  "folder of the SQLite database (created if missing)")
       ->capture_default_str();
@@ -29,13 +33,60 @@ int main(int argc, char** argv) {
   app.add_option("--workers", config.workers, "jobs run at once; 0: one per core")
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
-  app.footer("Example:\n  wheelweard --listen 127.0.0.1:50651 --data-dir ./var");
+  app.add_option("--executor", config.executor,
+                 "where jobs run: local (a pool of --workers threads) or slurm (each job an sbatch "
+                 "array task running `wheelweard worker`; needs sbatch, scontrol and scancel on "
+                 "PATH and SLURM_CONF)")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str();
+  app.add_option("--slurm-partition", config.slurm.partition,
+                 "sbatch --partition; default: the "
+                 "cluster's");
+  app.add_option("--slurm-time-limit", config.slurm.time_limit, "sbatch --time of each job")
+      ->capture_default_str();
+  app.add_option("--slurm-cpus", config.slurm.cpus_per_task, "sbatch --cpus-per-task")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  std::string extra_sbatch;
+  app.add_option("--slurm-sbatch-args", extra_sbatch,
+                 "more sbatch options, separated by spaces (e.g. \"--qos=low --mem=2G\")");
+  app.add_option("--slurm-worker-server", config.slurm.server_address,
+                 "host:port the workers reach the daemon at; default: the listening address");
+  app.add_option("--slurm-worker-binary", config.slurm.worker_binary,
+                 "the wheelweard the compute nodes run; default: this one");
+  app.add_option("--slurm-dir", config.slurm.work_dir,
+                 "folder of batch scripts and worker logs (shared with the nodes if they write "
+                 "logs there); default: DATA_DIR/slurm");
+
+  wheelwear::server::WorkerOptions worker;
+  CLI::App* worker_cmd = app.add_subcommand(
+      "worker", "run one job for the daemon (started by the Slurm executor, not by hand)");
+  worker_cmd->add_option("--server", worker.server_address, "the daemon's host:port")->required();
+  worker_cmd->add_option("--job", worker.job_id, "the job to run")->required();
+  worker_cmd->footer(
+      "The job's token comes from WHEELWEAR_WORKER_TOKEN.\nExample:\n"
+      "  WHEELWEAR_WORKER_TOKEN=... wheelweard worker --server 10.0.0.5:50651 --job j-0123");
+  app.footer(
+      "Example:\n  wheelweard --listen 127.0.0.1:50651 --data-dir ./var\n"
+      "  wheelweard --executor slurm --slurm-partition batch --slurm-time-limit 30:00");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e%z %^%l%$ wheelweard %v");
+  if (worker_cmd->parsed()) {
+    spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e%z %^%l%$ wheelweard-worker %v");
+    const char* token = std::getenv("WHEELWEAR_WORKER_TOKEN");
+    if (token == nullptr || *token == '\0') {
+      std::fprintf(stderr, "wheelweard worker: WHEELWEAR_WORKER_TOKEN is not set\n");
+      return 2;
+    }
+    worker.token = token;
+    return wheelwear::server::RunWorker(worker);
+  }
+  std::stringstream words(extra_sbatch);
+  for (std::string w; words >> w;) config.slurm.extra_args.push_back(w);
 
   // Block the stop signals in every thread gRPC will start; one thread waits for them below.
   sigset_t stop_signals;

@@ -135,4 +135,46 @@ grpc::Status WheelwearService::DeleteProfile(grpc::ServerContext* /*context*/,
   return jobs_->DeleteProfile(request->name());
 }
 
+grpc::Status WheelwearService::SubmitSweep(grpc::ServerContext* /*context*/,
+                                           const v1::SubmitSweepRequest* request,
+                                           v1::Sweep* response) {
+  return jobs_->SubmitSweep(*request, response);
+}
+
+grpc::Status WheelwearService::GetSweep(grpc::ServerContext* /*context*/,
+                                        const v1::GetSweepRequest* request, v1::Sweep* response) {
+  if (request->sweep_id().empty()) {
+    return {grpc::StatusCode::INVALID_ARGUMENT, "sweep_id: must not be empty"};
+  }
+  return jobs_->GetSweep(request->sweep_id(), response);
+}
+
+namespace {
+
+// The token of "authorization: Bearer <token>", or "".
+std::string BearerToken(const grpc::ServerContext& context) {
+  const auto& md = context.client_metadata();
+  const auto it = md.find("authorization");
+  if (it == md.end()) return "";
+  const std::string value(it->second.data(), it->second.size());
+  constexpr std::string_view kPrefix = "Bearer ";
+  return value.rfind(kPrefix, 0) == 0 ? value.substr(kPrefix.size()) : "";
+}
+
+}  // namespace
+
+grpc::Status WheelwearService::StartWork(grpc::ServerContext* context,
+                                         const v1::StartWorkRequest* request,
+                                         v1::StartWorkResponse* response) {
+  if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
+  return jobs_->StartWork(BearerToken(*context), *request, response);
+}
+
+grpc::Status WheelwearService::ReportWork(grpc::ServerContext* context,
+                                          const v1::ReportWorkRequest* request,
+                                          v1::ReportWorkResponse* response) {
+  if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
+  return jobs_->ReportWork(BearerToken(*context), *request, response);
+}
+
 }  // namespace wheelwear::server

@@ -48,6 +48,14 @@ class WheelwearService final : public wheelwear::v1::Wheelwear::Service {
                             v1::ListProfilesResponse* response) override;
   grpc::Status DeleteProfile(grpc::ServerContext* context, const v1::DeleteProfileRequest* request,
                              v1::DeleteProfileResponse* response) override;
+  grpc::Status SubmitSweep(grpc::ServerContext* context, const v1::SubmitSweepRequest* request,
+                           v1::Sweep* response) override;
+  grpc::Status GetSweep(grpc::ServerContext* context, const v1::GetSweepRequest* request,
+                        v1::Sweep* response) override;
+  grpc::Status StartWork(grpc::ServerContext* context, const v1::StartWorkRequest* request,
+                         v1::StartWorkResponse* response) override;
+  grpc::Status ReportWork(grpc::ServerContext* context, const v1::ReportWorkRequest* request,
+                          v1::ReportWorkResponse* response) override;
 
  private:
   int database_schema_version_;

@@ -105,6 +105,7 @@ Status Database::Migrate() {
 }
 
 Status Database::Transaction(const std::string& what, const std::function<Status()>& body) {
+  if (sqlite3_get_autocommit(db_) == 0) return body();  // the outer transaction commits
   if (Status s = Exec(db_, "BEGIN IMMEDIATE", what); !s.ok()) return s;
   Status s = body();
   if (s.ok()) s = Exec(db_, "COMMIT", what + " (commit)");

@@ -16,7 +16,7 @@ namespace wheelwear::storage {
 class Database {
  public:
   // The schema version this build writes; migrations bring any earlier file up to it.
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
   static constexpr const char* kFileName = "wheelwear.db";
 
   // Opens `path`, creating it when missing, and migrates it to kSchemaVersion. A file written by
@@ -29,7 +29,8 @@ class Database {
 
   int schema_version() const { return schema_version_; }
   // Runs `body` in one transaction (BEGIN IMMEDIATE ... COMMIT), rolled back when it fails;
-  // `what` (e.g. "creating job j1") heads the message of a failure to begin or commit.
+  // `what` (e.g. "creating job j1") heads the message of a failure to begin or commit. Called
+  // inside another transaction, `body` joins that one (so stores compose into one commit).
   Status Transaction(const std::string& what, const std::function<Status()>& body);
   // For the stores of storage/ only.
   sqlite3* handle() const { return db_; }

@@ -74,7 +74,36 @@ CREATE TABLE checkpoints (
 );
 )sql";
 
-constexpr std::array<std::string_view, 1> kMigrations = {kV1};
+// Version 2: sweeps (one job per combination of parameter values) and the jobs handed to an
+// executor other than the local pool (Slurm): its id for the job, the worker's token, and how far
+// the worker's reports have been taken in.
+constexpr std::string_view kV2 = R"sql(
+CREATE TABLE sweeps (
+  sweep_id          TEXT PRIMARY KEY,
+  client_request_id TEXT UNIQUE,
+  request           BLOB NOT NULL,        -- wheelwear.v1.SubmitSweepRequest
+  created_at_ms     INTEGER NOT NULL
+);
+
+CREATE TABLE sweep_jobs (
+  sweep_id TEXT NOT NULL REFERENCES sweeps (sweep_id) ON DELETE CASCADE,
+  position INTEGER NOT NULL CHECK (position >= 0),
+  job_id   TEXT NOT NULL UNIQUE REFERENCES jobs (job_id) ON DELETE CASCADE,
+  PRIMARY KEY (sweep_id, position)
+) WITHOUT ROWID;
+
+CREATE TABLE executor_jobs (
+  job_id          TEXT PRIMARY KEY REFERENCES jobs (job_id) ON DELETE CASCADE,
+  executor        TEXT NOT NULL,
+  external_id     TEXT NOT NULL DEFAULT '',  -- e.g. the Slurm job id, 123 or 123_4
+  token           TEXT NOT NULL,
+  reported_seq    INTEGER NOT NULL DEFAULT 0,
+  submitted_at_ms INTEGER NOT NULL
+);
+CREATE INDEX executor_jobs_by_external ON executor_jobs (external_id);
+)sql";
+
+constexpr std::array<std::string_view, 2> kMigrations = {kV1, kV2};
 
 }  // namespace
 

@@ -52,6 +52,27 @@ Status Corrupt(const std::string& what) {
   return Status::Error(Status::Code::kCorruption, "stored " + what + " does not parse");
 }
 
+// A QUEUED job with its labels; the caller holds a transaction.
+Status InsertJob(sqlite3* db, const Job& job, std::int64_t now_ms) {
+  Statement st(db,
+               "INSERT INTO jobs (job_id, client_request_id, state, spec, created_at_ms) "
+               "VALUES (?,?,?,?,?)");
+  st.Bind(1, job.job_id());
+  if (job.client_request_id().empty()) {
+    st.BindNull(2);
+  } else {
+    st.Bind(2, job.client_request_id());
+  }
+  st.Bind(3, "QUEUED").BindBlob(4, job.spec().SerializeAsString()).Bind(5, now_ms);
+  if (Status s = st.Run("creating job " + job.job_id()); !s.ok()) return s;
+  for (const auto& [k, v] : job.labels()) {
+    Statement l(db, "INSERT INTO job_labels (job_id, key, value) VALUES (?,?,?)");
+    l.Bind(1, job.job_id()).Bind(2, k).Bind(3, v);
+    if (Status s = l.Run("labelling job " + job.job_id()); !s.ok()) return s;
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 const char* JobStateName(JobState s) {
@@ -172,25 +193,8 @@ Status JobStore::Create(const Job& job, std::int64_t now_ms, Job* existing) {
                            "client request id " + job.client_request_id() + " made job " + id);
     }
   }
-  return db_->Transaction("creating job " + job.job_id(), [&]() -> Status {
-    Statement st(db_->handle(),
-                 "INSERT INTO jobs (job_id, client_request_id, state, spec, created_at_ms) "
-                 "VALUES (?,?,?,?,?)");
-    st.Bind(1, job.job_id());
-    if (job.client_request_id().empty()) {
-      st.BindNull(2);
-    } else {
-      st.Bind(2, job.client_request_id());
-    }
-    st.Bind(3, "QUEUED").BindBlob(4, job.spec().SerializeAsString()).Bind(5, now_ms);
-    if (Status s = st.Run("creating job " + job.job_id()); !s.ok()) return s;
-    for (const auto& [k, v] : job.labels()) {
-      Statement l(db_->handle(), "INSERT INTO job_labels (job_id, key, value) VALUES (?,?,?)");
-      l.Bind(1, job.job_id()).Bind(2, k).Bind(3, v);
-      if (Status s = l.Run("labelling job " + job.job_id()); !s.ok()) return s;
-    }
-    return Status::Ok();
-  });
+  return db_->Transaction("creating job " + job.job_id(),
+                          [&]() -> Status { return InsertJob(db_->handle(), job, now_ms); });
 }
 
 namespace {
@@ -433,6 +437,106 @@ Status CheckpointStore::Get(const std::string& job_id, std::uint64_t* last_seq, 
   *last_seq = static_cast<std::uint64_t>(st.Int(0));
   *t = st.Double(1);
   *state = st.Blob(2);
+  return Status::Ok();
+}
+
+// --- sweeps ---
+
+Status SweepStore::Create(const std::string& sweep_id,
+                          const wheelwear::v1::SubmitSweepRequest& request,
+                          const std::vector<Job>& jobs, std::int64_t now_ms,
+                          std::string* existing_sweep_id) {
+  if (!request.client_request_id().empty()) {
+    Statement st(db_->handle(), "SELECT sweep_id FROM sweeps WHERE client_request_id = ?");
+    st.Bind(1, request.client_request_id());
+    if (st.Step() == SQLITE_ROW) {
+      if (existing_sweep_id != nullptr) *existing_sweep_id = st.Text(0);
+      return Status::Error(
+          Status::Code::kAlreadyExists,
+          "client request id " + request.client_request_id() + " made sweep " + st.Text(0));
+    }
+  }
+  // All or nothing: a sweep is never stored with part of its jobs.
+  return db_->Transaction("creating sweep " + sweep_id, [&]() -> Status {
+    Statement st(db_->handle(),
+                 "INSERT INTO sweeps (sweep_id, client_request_id, request, created_at_ms) "
+                 "VALUES (?,?,?,?)");
+    st.Bind(1, sweep_id);
+    if (request.client_request_id().empty()) {
+      st.BindNull(2);
+    } else {
+      st.Bind(2, request.client_request_id());
+    }
+    st.BindBlob(3, request.SerializeAsString()).Bind(4, now_ms);
+    if (Status s = st.Run("creating sweep " + sweep_id); !s.ok()) return s;
+    std::int64_t position = 0;
+    for (const Job& job : jobs) {
+      if (Status s = InsertJob(db_->handle(), job, now_ms); !s.ok()) return s;
+      Statement j(db_->handle(),
+                  "INSERT INTO sweep_jobs (sweep_id, position, job_id) VALUES (?,?,?)");
+      j.Bind(1, sweep_id).Bind(2, position++).Bind(3, job.job_id());
+      if (Status s = j.Run("adding a job to sweep " + sweep_id); !s.ok()) return s;
+    }
+    return Status::Ok();
+  });
+}
+
+Status SweepStore::Get(const std::string& sweep_id, wheelwear::v1::SubmitSweepRequest* request,
+                       std::int64_t* created_at_ms, std::vector<std::string>* job_ids) {
+  Statement st(db_->handle(), "SELECT request, created_at_ms FROM sweeps WHERE sweep_id = ?");
+  st.Bind(1, sweep_id);
+  const int rc = st.Step();
+  if (rc == SQLITE_DONE) return Status::Error(Status::Code::kNotFound, "no sweep " + sweep_id);
+  if (rc != SQLITE_ROW) return SqliteStatus(db_->handle(), rc, "reading sweep " + sweep_id);
+  if (!request->ParseFromString(st.Blob(0))) return Corrupt("sweep " + sweep_id);
+  *created_at_ms = st.Int(1);
+  Statement j(db_->handle(), "SELECT job_id FROM sweep_jobs WHERE sweep_id = ? ORDER BY position");
+  j.Bind(1, sweep_id);
+  int jrc;
+  while ((jrc = j.Step()) == SQLITE_ROW) job_ids->push_back(j.Text(0));
+  return jrc == SQLITE_DONE ? Status::Ok()
+                            : SqliteStatus(db_->handle(), jrc, "reading sweep " + sweep_id);
+}
+
+// --- executors ---
+
+Status ExecutorStore::Put(const std::string& job_id, const std::string& executor,
+                          const std::string& token, std::int64_t now_ms) {
+  Statement st(db_->handle(),
+               "INSERT OR REPLACE INTO executor_jobs (job_id, executor, token, submitted_at_ms) "
+               "VALUES (?,?,?,?)");
+  st.Bind(1, job_id).Bind(2, executor).Bind(3, token).Bind(4, now_ms);
+  return st.Run("handing job " + job_id + " to " + executor);
+}
+
+Status ExecutorStore::SetExternalId(const std::string& job_id, const std::string& external_id) {
+  Statement st(db_->handle(), "UPDATE executor_jobs SET external_id = ? WHERE job_id = ?");
+  st.Bind(1, external_id).Bind(2, job_id);
+  return st.Run("recording the executor's id of " + job_id);
+}
+
+Status ExecutorStore::SetReportedSeq(const std::string& job_id, std::uint64_t seq) {
+  Statement st(db_->handle(), "UPDATE executor_jobs SET reported_seq = ? WHERE job_id = ?");
+  st.Bind(1, static_cast<std::int64_t>(seq)).Bind(2, job_id);
+  return st.Run("recording the reports of " + job_id);
+}
+
+Status ExecutorStore::Get(const std::string& job_id, ExecutorJob* out) {
+  Statement st(db_->handle(),
+               "SELECT executor, external_id, token, reported_seq, submitted_at_ms "
+               "FROM executor_jobs WHERE job_id = ?");
+  st.Bind(1, job_id);
+  const int rc = st.Step();
+  if (rc == SQLITE_DONE) {
+    return Status::Error(Status::Code::kNotFound, "job " + job_id + " has no executor record");
+  }
+  if (rc != SQLITE_ROW) return SqliteStatus(db_->handle(), rc, "reading executor of " + job_id);
+  out->job_id = job_id;
+  out->executor = st.Text(0);
+  out->external_id = st.Text(1);
+  out->token = st.Text(2);
+  out->reported_seq = static_cast<std::uint64_t>(st.Int(3));
+  out->submitted_at_ms = st.Int(4);
   return Status::Ok();
 }
 

@@ -107,6 +107,46 @@ class CheckpointStore {
   Database* db_;
 };
 
+// Sweeps: the request as submitted and its jobs in combination order.
+class SweepStore {
+ public:
+  explicit SweepStore(Database* db) : db_(db) {}
+  // Creates the sweep and all of its (QUEUED) jobs in one transaction. With a client request id
+  // already used, returns kAlreadyExists and that sweep's id.
+  Status Create(const std::string& sweep_id, const wheelwear::v1::SubmitSweepRequest& request,
+                const std::vector<wheelwear::v1::Job>& jobs, std::int64_t now_ms,
+                std::string* existing_sweep_id);
+  Status Get(const std::string& sweep_id, wheelwear::v1::SubmitSweepRequest* request,
+             std::int64_t* created_at_ms, std::vector<std::string>* job_ids);
+
+ private:
+  Database* db_;
+};
+
+// A job handed to an executor other than the local pool.
+struct ExecutorJob {
+  std::string job_id;
+  std::string executor;            // "slurm"
+  std::string external_id;         // the executor's id for it; empty until submitted
+  std::string token;               // the worker's bearer token
+  std::uint64_t reported_seq = 0;  // the last worker event taken in
+  std::int64_t submitted_at_ms = 0;
+};
+
+class ExecutorStore {
+ public:
+  explicit ExecutorStore(Database* db) : db_(db) {}
+  // Records (or renews, for a new attempt) the hand-over; external id and reports start afresh.
+  Status Put(const std::string& job_id, const std::string& executor, const std::string& token,
+             std::int64_t now_ms);
+  Status SetExternalId(const std::string& job_id, const std::string& external_id);
+  Status SetReportedSeq(const std::string& job_id, std::uint64_t seq);
+  Status Get(const std::string& job_id, ExecutorJob* out);
+
+ private:
+  Database* db_;
+};
+
 const char* JobStateName(wheelwear::v1::JobState state);  // "QUEUED", ...
 const char* WheelName(wheelwear::v1::Wheel wheel);        // "LF", ...
 

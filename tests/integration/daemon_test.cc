@@ -10,6 +10,7 @@
 
 #include "client/connection.h"
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "storage/database.h"
 #include "tests/integration/process.h"
 #include "wheelwear/v1/service.grpc.pb.h"
 #include "wheelwear/version.h"
@@ -75,7 +76,8 @@ TEST_F(DaemonTest, ServicesAndVersionThroughTheCli) {
   const auto version = Cli({"--server", daemon_->address(), "version", "--json"});
   EXPECT_EQ(version.exit_code, 0) << version.err;
   EXPECT_THAT(version.out, HasSubstr(std::string("\"server_version\":\"") + kVersion + "\""));
-  EXPECT_THAT(version.out, HasSubstr("\"database_schema_version\":1"));
+  EXPECT_THAT(version.out, HasSubstr("\"database_schema_version\":" +
+                                     std::to_string(storage::Database::kSchemaVersion)));
 }
 
 // EvaluateContact answers what `wheelwear contact` prints for the same case.
@@ -153,7 +155,7 @@ TEST_F(DaemonTest, CreatesTheDatabaseWithItsSchemaVersion) {
   sqlite3_stmt* stmt = nullptr;
   ASSERT_EQ(sqlite3_prepare_v2(db, "PRAGMA user_version", -1, &stmt, nullptr), SQLITE_OK);
   ASSERT_EQ(sqlite3_step(stmt), SQLITE_ROW);
-  EXPECT_EQ(sqlite3_column_int(stmt, 0), 1);
+  EXPECT_EQ(sqlite3_column_int(stmt, 0), storage::Database::kSchemaVersion);
   sqlite3_finalize(stmt);
   sqlite3_close(db);
 }

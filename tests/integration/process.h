@@ -10,18 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "base/subprocess.h"
+
 namespace wheelwear::testing {
 
-struct CommandResult {
-  int exit_code = -1;  // -1 when killed by a signal or timed out
-  std::string out;
-  std::string err;
-};
-
-// Runs argv[0] with the arguments, waits at most `timeout`, captures stdout and stderr.
-CommandResult RunCommand(const std::vector<std::string>& argv,
-                         std::chrono::milliseconds timeout = std::chrono::seconds(60),
-                         const std::vector<std::string>& extra_env = {});
+// Runs argv[0] with the arguments, waits at most the timeout, captures stdout and stderr.
+using base::CommandResult;
+using base::RunCommand;
 
 // The whole file ("" when it cannot be read).
 std::string Slurp(const std::filesystem::path& file);

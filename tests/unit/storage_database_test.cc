@@ -136,3 +136,81 @@ TEST(Database, SchemaRejectsEventsOfUnknownJobs) {
 
 }  // namespace
 }  // namespace wheelwear::storage
+
+namespace wheelwear::storage {
+namespace {
+
+// A file written by every earlier build (schema version v, made by applying the first v
+// migrations by hand, with a job in it) opens, is brought to the current version in place, and
+// keeps its data.
+TEST(Database, MigratesFromEveryEarlierVersionKeepingData) {
+  const auto migrations = Migrations();
+  for (int from = 1; from < Database::kSchemaVersion; ++from) {
+    TempDir dir;
+    const auto file = dir.path() / "old.db";
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(file.c_str(), &raw), SQLITE_OK);
+    for (int v = 0; v < from; ++v) {
+      const std::string sql(migrations[static_cast<size_t>(v)]);
+      ASSERT_EQ(sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << v;
+    }
+    ASSERT_EQ(sqlite3_exec(raw,
+                           "INSERT INTO jobs (job_id, state, spec, created_at_ms) "
+                           "VALUES ('j-old', 'SUCCEEDED', x'', 1)",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(raw);
+    SetUserVersion(file, from);
+
+    std::unique_ptr<Database> db;
+    const Status s = Database::Open(file, &db);
+    ASSERT_TRUE(s.ok()) << "from version " << from << ": " << s.message();
+    EXPECT_EQ(db->schema_version(), Database::kSchemaVersion);
+    sqlite3_stmt* stmt = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db->handle(), "SELECT state FROM jobs WHERE job_id = 'j-old'", -1,
+                                 &stmt, nullptr),
+              SQLITE_OK);
+    ASSERT_EQ(sqlite3_step(stmt), SQLITE_ROW);
+    EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0)), "SUCCEEDED");
+    sqlite3_finalize(stmt);
+    // The tables of later versions are there.
+    EXPECT_EQ(sqlite3_exec(db->handle(), "SELECT count(*) FROM sweeps", nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    db.reset();
+    EXPECT_EQ(UserVersion(file), Database::kSchemaVersion);
+  }
+}
+
+// A transaction inside another joins it: a failure later in the outer one undoes the inner
+// one's writes too.
+TEST(Database, NestedTransactionsCommitOrRollBackAsOne) {
+  TempDir dir;
+  std::unique_ptr<Database> db;
+  ASSERT_TRUE(Database::Open(dir.path() / "t.db", &db).ok());
+  auto insert = [&](const char* id) {
+    const std::string sql = std::string(
+                                "INSERT INTO jobs (job_id, state, spec, created_at_ms) "
+                                "VALUES ('") +
+                            id + "', 'QUEUED', x'', 1)";
+    return sqlite3_exec(db->handle(), sql.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK
+               ? Status::Ok()
+               : Status::Error(Status::Code::kIoError, "insert failed");
+  };
+  const Status failed = db->Transaction("outer", [&] {
+    Status inner = db->Transaction("inner", [&] { return insert("j-1"); });
+    if (!inner.ok()) return inner;
+    return Status::Error(Status::Code::kInvalidArgument, "outer fails after the inner commit");
+  });
+  EXPECT_FALSE(failed.ok());
+  const Status ok = db->Transaction(
+      "outer", [&] { return db->Transaction("inner", [&] { return insert("j-2"); }); });
+  EXPECT_TRUE(ok.ok()) << ok.message();
+  sqlite3_stmt* stmt = nullptr;
+  sqlite3_prepare_v2(db->handle(), "SELECT group_concat(job_id) FROM jobs", -1, &stmt, nullptr);
+  ASSERT_EQ(sqlite3_step(stmt), SQLITE_ROW);
+  EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0)), "j-2");
+  sqlite3_finalize(stmt);
+}
+
+}  // namespace
+}  // namespace wheelwear::storage

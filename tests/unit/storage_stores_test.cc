@@ -207,3 +207,68 @@ TEST_F(Stores, ReadOnlyDatabaseFailsClearlyAndKeepsItsRows) {
 
 }  // namespace
 }  // namespace wheelwear::storage
+
+namespace wheelwear::storage {
+namespace {
+
+// A sweep is stored with all of its jobs, in order, or not at all; its request id makes a retry
+// return the first sweep.
+TEST_F(Stores, SweepsAreCreatedWholeAndReadBackInOrder) {
+  v1::SubmitSweepRequest request;
+  request.set_client_request_id("sweep-req-1");
+  auto* p = request.add_parameters();
+  p->set_path("speed_m_per_s");
+  p->mutable_values()->add_values()->set_number_value(20.1168);
+  std::vector<v1::Job> jobs = {MakeJob("j-b", "", {{"sweep", "s-1"}}),
+                               MakeJob("j-a", "", {{"sweep", "s-1"}})};
+  SweepStore sweeps(db_.get());
+  std::string existing;
+  ASSERT_TRUE(sweeps.Create("s-1", request, jobs, 1000, &existing).ok());
+
+  v1::SubmitSweepRequest back;
+  std::int64_t created = 0;
+  std::vector<std::string> ids;
+  ASSERT_TRUE(sweeps.Get("s-1", &back, &created, &ids).ok());
+  EXPECT_EQ(back.parameters(0).path(), "speed_m_per_s");
+  EXPECT_EQ(created, 1000);
+  EXPECT_EQ(ids, (std::vector<std::string>{"j-b", "j-a"}));  // combination order, not by id
+
+  const Status again = sweeps.Create("s-2", request, {MakeJob("j-c")}, 2000, &existing);
+  EXPECT_EQ(again.code(), Status::Code::kAlreadyExists);
+  EXPECT_EQ(existing, "s-1");
+  v1::Job none;
+  EXPECT_EQ(JobStore(db_.get()).Get("j-c", &none).code(), Status::Code::kNotFound);
+
+  // A job id already taken fails the whole sweep: neither the sweep nor its other jobs remain.
+  v1::SubmitSweepRequest other;
+  const Status clash =
+      sweeps.Create("s-3", other, {MakeJob("j-new"), MakeJob("j-a")}, 3000, &existing);
+  EXPECT_FALSE(clash.ok());
+  EXPECT_EQ(JobStore(db_.get()).Get("j-new", &none).code(), Status::Code::kNotFound);
+  EXPECT_EQ(sweeps.Get("s-3", &back, &created, &ids).code(), Status::Code::kNotFound);
+}
+
+TEST_F(Stores, ExecutorRecordsRoundTripAndGoWithTheirJob) {
+  ASSERT_TRUE(JobStore(db_.get()).Create(MakeJob("j-1"), 1, nullptr).ok());
+  ExecutorStore executors(db_.get());
+  ASSERT_TRUE(executors.Put("j-1", "slurm", "secret-token", 5000).ok());
+  ASSERT_TRUE(executors.SetExternalId("j-1", "12_3").ok());
+  ASSERT_TRUE(executors.SetReportedSeq("j-1", 42).ok());
+  ExecutorJob record;
+  ASSERT_TRUE(executors.Get("j-1", &record).ok());
+  EXPECT_EQ(record.executor, "slurm");
+  EXPECT_EQ(record.external_id, "12_3");
+  EXPECT_EQ(record.token, "secret-token");
+  EXPECT_EQ(record.reported_seq, 42u);
+  EXPECT_EQ(record.submitted_at_ms, 5000);
+  // A new attempt starts afresh.
+  ASSERT_TRUE(executors.Put("j-1", "slurm", "new-token", 6000).ok());
+  ASSERT_TRUE(executors.Get("j-1", &record).ok());
+  EXPECT_EQ(record.external_id, "");
+  EXPECT_EQ(record.reported_seq, 0u);
+  ASSERT_TRUE(JobStore(db_.get()).Delete("j-1").ok());
+  EXPECT_EQ(executors.Get("j-1", &record).code(), Status::Code::kNotFound);
+}
+
+}  // namespace
+}  // namespace wheelwear::storage

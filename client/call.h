@@ -1,0 +1,60 @@
+// The daemon as the commands call it: a stub with the CLI's --timeout on every unary call, and
+// the one mapping of call failures to exit codes (docs/cli.md). Shared by the job, profile and
+// sweep commands.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <google/protobuf/map.h>
+#include <grpcpp/grpcpp.h>
+
+#include "client/cli.h"
+#include "wheelwear/v1/service.grpc.pb.h"
+
+namespace wheelwear::client {
+
+template <class Request, class Response>
+using UnaryMethod = grpc::Status (wheelwear::v1::Wheelwear::Stub::*)(grpc::ClientContext*,
+                                                                     const Request&, Response*);
+
+struct Call {
+  std::string address;
+  std::chrono::milliseconds timeout;
+  std::unique_ptr<wheelwear::v1::Wheelwear::Stub> stub;
+
+  template <class Request, class Response>
+  grpc::Status Try(UnaryMethod<Request, Response> method, const Request& request,
+                   Response* response) const {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + timeout);
+    return (stub.get()->*method)(&context, request, response);
+  }
+
+  // The same; a failure ends the command (see Fail).
+  template <class Request, class Response>
+  Response Unary(UnaryMethod<Request, Response> method, const Request& request) const {
+    Response response;
+    if (grpc::Status s = Try(method, request, &response); !s.ok()) Fail(s);
+    return response;
+  }
+
+  // INVALID_ARGUMENT, NOT_FOUND and FAILED_PRECONDITION are the user's input (exit 2); the rest
+  // is the server (exit 3).
+  [[noreturn]] void Fail(const grpc::Status& status) const;
+};
+
+Call Connect(const GlobalOptions& global);
+
+// "SUCCEEDED" for JOB_STATE_SUCCEEDED.
+std::string StateName(wheelwear::v1::JobState state);
+// "LF" for WHEEL_LF.
+const char* WheelName(wheelwear::v1::Wheel w);
+
+// --label key=value options into a label map (CommandError on a malformed one).
+void AddLabels(const std::vector<std::string>& labels,
+               google::protobuf::Map<std::string, std::string>* out);
+
+}  // namespace wheelwear::client

@@ -1,0 +1,30 @@
+// One job's simulation as the API's events: progress (every 0.5 s of simulated time), each
+// profile snapshot, then the result and the final state. Shared by the daemon's local workers and
+// by `wheelweard worker` (the Slurm executor), so a job yields the same events and the same result
+// whichever executor ran it.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "sim/simulation/simulation.h"
+#include "wheelwear/v1/job.pb.h"
+
+namespace wheelwear::server {
+
+// Receives progress and snapshot events as the run makes them; returning false stops the run
+// (it then ends as cancelled).
+using JobEventSink = std::function<bool(wheelwear::v1::JobEvent event)>;
+
+struct JobRunOutcome {
+  bool cancelled = false;  // the sink stopped it
+  // The result (unless cancelled) and the final state change, in that order.
+  std::vector<wheelwear::v1::JobEvent> final_events;
+};
+
+JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& sink);
+
+// The job state a final event list ends in.
+wheelwear::v1::JobState FinalState(const JobRunOutcome& outcome);
+
+}  // namespace wheelwear::server

@@ -1,0 +1,150 @@
+#include "server/worker.h"
+
+#include <thread>
+
+#include <grpcpp/grpcpp.h>
+#include <spdlog/spdlog.h>
+
+#include "jobspec/jobspec.h"
+#include "server/job_runner.h"
+#include "wheelwear/v1/service.grpc.pb.h"
+
+namespace wheelwear::server {
+namespace {
+
+// A daemon that is restarting refuses calls (UNAVAILABLE) or cancels those in flight (CANCELLED;
+// the worker never cancels its own). A batch that was taken in before the answer was lost is
+// recognised by its worker sequence numbers when sent again.
+bool Transient(const grpc::Status& s) {
+  return s.error_code() == grpc::StatusCode::UNAVAILABLE ||
+         s.error_code() == grpc::StatusCode::CANCELLED ||
+         s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED;
+}
+
+class Reporter {
+ public:
+  explicit Reporter(const WorkerOptions& o) : options_(o) {
+    grpc::ChannelArguments args;
+    // Reconnect quickly once a restarted daemon listens again.
+    args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
+    args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 200);
+    args.SetMaxReceiveMessageSize(64 << 20);
+    stub_ = v1::Wheelwear::NewStub(
+        grpc::CreateCustomChannel(o.server_address, grpc::InsecureChannelCredentials(), args));
+  }
+
+  // Calls `rpc` until it answers or fails for good, retrying transient failures.
+  template <typename Call>
+  grpc::Status Retry(const Call& rpc) {
+    const auto give_up = std::chrono::steady_clock::now() + options_.retry_for;
+    auto pause = std::chrono::milliseconds(200);
+    while (true) {
+      grpc::ClientContext context;
+      context.AddMetadata("authorization", "Bearer " + options_.token);
+      context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+      context.set_wait_for_ready(true);
+      const grpc::Status s = rpc(&context);
+      if (s.ok() || !Transient(s) || std::chrono::steady_clock::now() > give_up) return s;
+      std::this_thread::sleep_for(pause);
+      pause = std::min(pause * 2, std::chrono::milliseconds(2000));
+    }
+  }
+
+  grpc::Status Start(v1::StartWorkResponse* response) {
+    v1::StartWorkRequest request;
+    request.set_job_id(options_.job_id);
+    return Retry([&](grpc::ClientContext* c) { return stub_->StartWork(c, request, response); });
+  }
+
+  // Sends the pending events; false when the daemon says stop (or cannot be reached).
+  bool Flush() {
+    if (pending_.empty()) return !cancel_;
+    v1::ReportWorkRequest request;
+    request.set_job_id(options_.job_id);
+    request.set_first_worker_seq(next_seq_);
+    for (auto& e : pending_) *request.add_events() = std::move(e);
+    v1::ReportWorkResponse response;
+    const grpc::Status s =
+        Retry([&](grpc::ClientContext* c) { return stub_->ReportWork(c, request, &response); });
+    if (!s.ok()) {
+      error_ = "reporting to " + options_.server_address + ": " + s.error_message();
+      cancel_ = true;
+      return false;
+    }
+    next_seq_ += pending_.size();
+    pending_.clear();
+    pending_bytes_ = 0;
+    if (response.cancel()) cancel_ = true;
+    return !cancel_;
+  }
+
+  void Add(v1::JobEvent e) {
+    pending_bytes_ += e.ByteSizeLong();
+    pending_.push_back(std::move(e));
+  }
+  // Batches stay well under the daemon's message size limit (4 MB by default).
+  bool Full() const { return pending_bytes_ > (1u << 20); }
+  const std::string& error() const { return error_; }
+
+ private:
+  WorkerOptions options_;
+  std::unique_ptr<v1::Wheelwear::Stub> stub_;
+  std::vector<v1::JobEvent> pending_;
+  size_t pending_bytes_ = 0;
+  std::uint64_t next_seq_ = 1;
+  bool cancel_ = false;
+  std::string error_;
+};
+
+}  // namespace
+
+int RunWorker(const WorkerOptions& options) {
+  Reporter reporter(options);
+  v1::StartWorkResponse start;
+  if (grpc::Status s = reporter.Start(&start); !s.ok()) {
+    spdlog::error("job {}: the daemon at {} refused the worker: {}", options.job_id,
+                  options.server_address, s.error_message());
+    return 3;
+  }
+  if (!start.run()) {
+    spdlog::info("job {}: not run: {}", options.job_id, start.reason());
+    return 0;
+  }
+  simulation::Case c;
+  if (auto error = jobspec::ToCase(start.job().spec(), jobspec::BuiltinProfiles(), &c)) {
+    v1::JobEvent e;
+    e.mutable_state()->set_state(v1::JOB_STATE_FAILED);
+    e.mutable_state()->set_reason("spec." + *error);
+    reporter.Add(e);
+    reporter.Flush();
+    spdlog::error("job {}: spec.{}", options.job_id, *error);
+    return 1;
+  }
+  spdlog::info("job {}: running", options.job_id);
+  // Progress comes every 0.5 s of simulated time: each one sends what came before it, snapshots
+  // included, in one batch (sooner when the batch grows large).
+  const JobRunOutcome outcome = RunJob(c, [&](v1::JobEvent e) {
+    const bool progress = e.has_progress();
+    reporter.Add(std::move(e));
+    return progress || reporter.Full() ? reporter.Flush() : true;
+  });
+  if (!reporter.error().empty()) {
+    spdlog::error("job {}: {}", options.job_id, reporter.error());
+    return 3;
+  }
+  if (outcome.cancelled) {
+    spdlog::info("job {}: cancelled", options.job_id);
+    return 0;
+  }
+  for (const auto& e : outcome.final_events) reporter.Add(e);
+  reporter.Flush();
+  if (!reporter.error().empty()) {
+    spdlog::error("job {}: {}", options.job_id, reporter.error());
+    return 3;
+  }
+  spdlog::info("job {}: {}", options.job_id,
+               FinalState(outcome) == v1::JOB_STATE_SUCCEEDED ? "succeeded" : "stopped");
+  return 0;
+}
+
+}  // namespace wheelwear::server
