@@ -230,6 +230,17 @@ TEST_F(SlurmTest, ScancelEndsTheJobCancelledAndCancelJobScancels) {
   EXPECT_EQ(queued, "") << "Slurm still runs " << second_sid;
 }
 
+// Settings reach sbatch: a partition the cluster does not have fails the job with sbatch's
+// message, and nothing is left queued.
+TEST_F(SlurmTest, ASubmissionSlurmRefusesFailsTheJobWithSbatchsMessage) {
+  auto d = SlurmDaemon("data", {"--slurm-partition", "no-such-partition"});
+  const std::string job = Submit(*d, 1);
+  const json failed = WaitForState(*d, job, "FAILED", std::chrono::seconds(30));
+  EXPECT_EQ(failed.value("state", ""), "FAILED");
+  EXPECT_THAT(failed.value("error", ""), HasSubstr("sbatch failed"));
+  EXPECT_THAT(failed.value("error", ""), HasSubstr("partition"));
+}
+
 // A worker killed with SIGKILL: Slurm reports its job failed, and the daemon fails the job with
 // that reason instead of leaving it RUNNING forever.
 TEST_F(SlurmTest, AWorkerKilledWithSigkillFailsItsJobWithTheReason) {
