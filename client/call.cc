@@ -11,7 +11,7 @@ Call Connect(const GlobalOptions& global) {
   Call c;
   c.address = ResolveServerAddress(global.server);
   c.timeout = std::chrono::milliseconds(static_cast<long>(global.timeout_s * 1000.0));
-  c.stub = v1::Wheelwear::NewStub(MakeChannel(c.address));
+  c.stub = v1::Wheelwear::NewStub(MakeChannel(c.address, global));
   return c;
 }
 

@@ -23,6 +23,13 @@ enum ExitCode : int {
 struct GlobalOptions {
   std::optional<std::string> server;  // --server, else $WHEELWEAR_SERVER, else the default
   double timeout_s = 10.0;
+  // --token-file (else $WHEELWEAR_TOKEN_FILE): a bearer token sent with every call.
+  std::string token_file;
+  // --tls-ca (else $WHEELWEAR_TLS_CA): talk TLS, trusting this CA; with --tls-cert and --tls-key,
+  // present a client certificate.
+  std::string tls_ca;
+  std::string tls_cert;
+  std::string tls_key;
 };
 
 // Raised by a command to end with a code and one line on stderr.

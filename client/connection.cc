@@ -1,9 +1,11 @@
 #include "client/connection.h"
 
 #include <cstdlib>
+#include <fstream>
 
 #include <google/protobuf/unknown_field_set.h>
 #include <grpcpp/generic/generic_stub.h>
+#include <grpcpp/support/client_interceptor.h>
 
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "wheelwear/version.h"
@@ -31,8 +33,81 @@ std::string ResolveServerAddress(const std::optional<std::string>& flag) {
   return "127.0.0.1:" + std::to_string(kDefaultPort);
 }
 
-std::shared_ptr<grpc::Channel> MakeChannel(const std::string& address) {
-  return grpc::CreateChannel(address, grpc::InsecureChannelCredentials());
+namespace {
+
+// Adds "authorization: Bearer <token>" to every call of the channel.
+class BearerInterceptor : public grpc::experimental::Interceptor {
+ public:
+  explicit BearerInterceptor(const std::string& token) : token_(token) {}
+  void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
+    if (methods->QueryInterceptionHookPoint(
+            grpc::experimental::InterceptionHookPoints::PRE_SEND_INITIAL_METADATA)) {
+      methods->GetSendInitialMetadata()->insert({"authorization", "Bearer " + token_});
+    }
+    methods->Proceed();
+  }
+
+ private:
+  std::string token_;
+};
+
+class BearerInterceptorFactory : public grpc::experimental::ClientInterceptorFactoryInterface {
+ public:
+  explicit BearerInterceptorFactory(std::string token) : token_(std::move(token)) {}
+  grpc::experimental::Interceptor* CreateClientInterceptor(
+      grpc::experimental::ClientRpcInfo* /*info*/) override {
+    return new BearerInterceptor(token_);
+  }
+
+ private:
+  std::string token_;
+};
+
+std::string FromEnv(const std::string& flag, const char* name) {
+  if (!flag.empty()) return flag;
+  const char* env = std::getenv(name);
+  return env != nullptr ? env : "";
+}
+
+std::string ReadOption(const std::string& option, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CommandError{kExitUsage, option + ": cannot read " + path};
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+std::shared_ptr<grpc::Channel> MakeChannel(const std::string& address,
+                                           const GlobalOptions& global) {
+  std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
+  const std::string ca = FromEnv(global.tls_ca, "WHEELWEAR_TLS_CA");
+  if (!ca.empty()) {
+    grpc::SslCredentialsOptions tls;
+    tls.pem_root_certs = ReadOption("--tls-ca", ca);
+    if (!global.tls_cert.empty() || !global.tls_key.empty()) {
+      if (global.tls_cert.empty() || global.tls_key.empty()) {
+        throw CommandError{kExitUsage, "--tls-cert and --tls-key: give both or neither"};
+      }
+      tls.pem_cert_chain = ReadOption("--tls-cert", global.tls_cert);
+      tls.pem_private_key = ReadOption("--tls-key", global.tls_key);
+    }
+    credentials = grpc::SslCredentials(tls);
+  }
+  std::vector<std::unique_ptr<grpc::experimental::ClientInterceptorFactoryInterface>> interceptors;
+  const std::string token_file = FromEnv(global.token_file, "WHEELWEAR_TOKEN_FILE");
+  if (!token_file.empty()) {
+    std::string token = ReadOption("--token-file", token_file);
+    token.erase(token.find_last_not_of(" \t\r\n") + 1);
+    token.erase(0, token.find_first_not_of(" \t\r\n"));
+    if (token.empty() || token.find_first_of(" \t\r\n") != std::string::npos) {
+      throw CommandError{kExitUsage, "--token-file: " + token_file + " must hold one token"};
+    }
+    interceptors.push_back(std::make_unique<BearerInterceptorFactory>(token));
+  }
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(64 << 20);
+  return grpc::experimental::CreateCustomChannelWithInterceptors(address, credentials, args,
+                                                                 std::move(interceptors));
 }
 
 grpc::Status CheckHealth(grpc::Channel& channel, std::chrono::milliseconds timeout,

@@ -10,12 +10,17 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "client/cli.h"
+
 namespace wheelwear::client {
 
 // `flag` if set, else $WHEELWEAR_SERVER, else 127.0.0.1 and the daemon's default port.
 std::string ResolveServerAddress(const std::optional<std::string>& flag);
 
-std::shared_ptr<grpc::Channel> MakeChannel(const std::string& address);
+// A channel to `address` with the security of `global`: TLS when a CA is given (and a client
+// certificate when one is), a bearer token on every call when a token file is given. A file that
+// cannot be read is a CommandError (exit 2) naming the option.
+std::shared_ptr<grpc::Channel> MakeChannel(const std::string& address, const GlobalOptions& global);
 
 // grpc.health.v1 Check of the whole server (service ""): "SERVING", "NOT_SERVING", ...
 // Returns the status of the call; `serving_status` is set when it succeeded.

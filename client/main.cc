@@ -16,6 +16,14 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", global.timeout_s, "seconds to wait for the daemon")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--token-file", global.token_file,
+                 "file holding the bearer token the daemon wants (default: $WHEELWEAR_TOKEN_FILE)");
+  app.add_option("--tls-ca", global.tls_ca,
+                 "talk TLS to the daemon, trusting this CA certificate (PEM; default: "
+                 "$WHEELWEAR_TLS_CA)");
+  app.add_option("--tls-cert", global.tls_cert,
+                 "with --tls-ca: client certificate (PEM), for a daemon that wants one");
+  app.add_option("--tls-key", global.tls_key, "with --tls-cert: its private key (PEM)");
   app.require_subcommand(1);
   app.footer(
       "Exit codes: 0 ok, 1 the job failed or was cancelled, 2 bad usage or input,\n"

@@ -30,7 +30,7 @@ void RegisterServerCommands(CLI::App& app, const GlobalOptions& global) {
       "Prints SERVING and exits 0 when the daemon serves; exits 3 when it does not.");
   health->callback([&global]() {
     const std::string address = ResolveServerAddress(global.server);
-    auto channel = MakeChannel(address);
+    auto channel = MakeChannel(address, global);
     std::string serving;
     grpc::Status status = CheckHealth(*channel, Timeout(global), &serving);
     if (!status.ok()) Unreachable(address, status);
@@ -44,7 +44,7 @@ void RegisterServerCommands(CLI::App& app, const GlobalOptions& global) {
   version->footer("Example:\n  wheelwear version --json");
   version->callback([&global, version_json]() {
     const std::string address = ResolveServerAddress(global.server);
-    auto channel = MakeChannel(address);
+    auto channel = MakeChannel(address, global);
     auto stub = wheelwear::v1::Wheelwear::NewStub(channel);
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + Timeout(global));
@@ -70,7 +70,7 @@ void RegisterServerCommands(CLI::App& app, const GlobalOptions& global) {
   services->footer("Example:\n  wheelwear services");
   services->callback([&global]() {
     const std::string address = ResolveServerAddress(global.server);
-    auto channel = MakeChannel(address);
+    auto channel = MakeChannel(address, global);
     std::vector<std::string> names;
     grpc::Status status = ListServices(*channel, Timeout(global), &names);
     if (!status.ok()) Unreachable(address, status);

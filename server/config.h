@@ -15,7 +15,14 @@ struct DaemonConfig {
   std::filesystem::path port_file;  // empty: none
   int workers = 0;                  // jobs run at once; 0: one per core
   std::string executor = "local";   // "local" or "slurm"
-  SlurmOptions slurm;               // for executor "slurm"
+  // TLS: the server's certificate chain and key (PEM files); with a client CA, clients must
+  // present a certificate it signed. Empty: plaintext.
+  std::filesystem::path tls_cert;
+  std::filesystem::path tls_key;
+  std::filesystem::path tls_client_ca;
+  // Bearer tokens, one per line: every API call must carry one. Empty: no tokens.
+  std::filesystem::path auth_token_file;
+  SlurmOptions slurm;  // for executor "slurm"
 };
 
 }  // namespace wheelwear::server

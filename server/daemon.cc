@@ -10,11 +10,32 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
 
+#include "server/auth.h"
 #include "server/job_manager.h"
 #include "server/service.h"
 #include "storage/database.h"
 
 namespace wheelwear::server {
+
+namespace {
+
+// A PEM file's text; false with "FLAG: cannot read PATH" (or "is empty").
+bool ReadPem(const char* flag, const std::filesystem::path& path, std::string* out,
+             std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = std::string(flag) + ": cannot read " + path.string();
+    return false;
+  }
+  out->assign(std::istreambuf_iterator<char>(in), {});
+  if (out->find("-----BEGIN") == std::string::npos) {
+    *error = std::string(flag) + ": " + path.string() + " is not a PEM file";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 Daemon::Daemon() = default;
 Daemon::~Daemon() { Shutdown(); }
@@ -39,14 +60,42 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
     job_options.slurm.worker_binary = std::filesystem::read_symlink("/proc/self/exe", ec);
   }
   job_options.slurm.work_dir = std::filesystem::absolute(job_options.slurm.work_dir);
+  if (job_options.slurm.worker_tls_ca.empty()) job_options.slurm.worker_tls_ca = config.tls_cert;
+
+  // Security, before anything listens: a setting that cannot be read stops the start.
+  std::vector<std::string> tokens;
+  if (!config.auth_token_file.empty() &&
+      !LoadTokenFile(config.auth_token_file.string(), &tokens, error)) {
+    return false;
+  }
+  std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
+  if (!config.tls_cert.empty() || !config.tls_key.empty()) {
+    std::string cert, key, client_ca;
+    if (!ReadPem("--tls-cert", config.tls_cert, &cert, error) ||
+        !ReadPem("--tls-key", config.tls_key, &key, error)) {
+      return false;
+    }
+    grpc::SslServerCredentialsOptions tls(GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE);
+    tls.pem_key_cert_pairs.push_back({key, cert});
+    if (!config.tls_client_ca.empty()) {
+      if (!ReadPem("--tls-client-ca", config.tls_client_ca, &client_ca, error)) return false;
+      tls.pem_root_certs = client_ca;
+      tls.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+    }
+    credentials = grpc::SslServerCredentials(tls);
+  } else if (!config.tls_client_ca.empty()) {
+    *error = "--tls-client-ca: needs --tls-cert and --tls-key";
+    return false;
+  }
+
   jobs_ = std::make_unique<JobManager>(database_.get(), job_options);
-  service_ = std::make_unique<WheelwearService>(database_->schema_version(),
-                                                std::chrono::system_clock::now(), jobs_.get());
+  service_ = std::make_unique<WheelwearService>(
+      database_->schema_version(), std::chrono::system_clock::now(), jobs_.get(), tokens);
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(config.listen_address, grpc::InsecureServerCredentials(), &port_);
+  builder.AddListeningPort(config.listen_address, credentials, &port_);
   builder.RegisterService(service_.get());
   server_ = builder.BuildAndStart();
   if (server_ == nullptr || port_ == 0) {
@@ -55,7 +104,9 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
     return false;
   }
   server_->GetHealthCheckService()->SetServingStatus(true);
-  spdlog::info("wheelweard listening on {} (port {})", config.listen_address, port_);
+  spdlog::info("wheelweard listening on {} (port {}){}{}", config.listen_address, port_,
+               config.tls_cert.empty() ? "" : ", TLS",
+               tokens.empty() ? "" : ", bearer tokens required");
   // Workers on other machines reach the daemon at its listening host and actual port; a
   // wildcard host means loopback for workers on this machine (--slurm-worker-server otherwise).
   std::string host = config.listen_address.substr(0, config.listen_address.rfind(':'));

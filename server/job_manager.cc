@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "jobspec/jobspec.h"
+#include "server/auth.h"
 #include "server/job_runner.h"
 #include "sim/profile/builtin.h"
 #include "storage/stores.h"
@@ -48,25 +49,6 @@ std::string NewId(const char* prefix) {
   std::snprintf(id, sizeof id, "%s-%012llx", prefix,
                 static_cast<unsigned long long>(rng() & 0xffffffffffffULL));
   return id;
-}
-
-// A worker's bearer token: 128 bits from the system's random source.
-std::string NewToken() {
-  std::random_device rd;
-  std::string token;
-  for (int i = 0; i < 4; ++i) {
-    char part[9];
-    std::snprintf(part, sizeof part, "%08x", rd());
-    token += part;
-  }
-  return token;
-}
-
-bool SameToken(const std::string& a, const std::string& b) {
-  if (a.size() != b.size()) return false;
-  unsigned char diff = 0;  // no early exit: the time taken tells nothing of the token
-  for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
-  return diff == 0;
 }
 
 // A whole number as a JSON integer (so that integer fields such as track.seed take it, and its

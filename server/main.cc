@@ -58,11 +58,26 @@ int main(int argc, char** argv) {
                  "folder of batch scripts and worker logs (shared with the nodes if they write "
                  "logs there); default: DATA_DIR/slurm");
 
+  app.add_option("--tls-cert", config.tls_cert, "serve TLS with this certificate chain (PEM)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-key", config.tls_key, "the private key of --tls-cert (PEM)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-client-ca", config.tls_client_ca,
+                 "with TLS: clients must present a certificate this CA signed")
+      ->check(CLI::ExistingFile);
+  app.add_option("--auth-token-file", config.auth_token_file,
+                 "bearer tokens, one per line: every call must carry one (UNAUTHENTICATED "
+                 "otherwise); health stays open")
+      ->check(CLI::ExistingFile);
+  app.add_option("--slurm-worker-tls-ca", config.slurm.worker_tls_ca,
+                 "the CA the workers trust when the daemon talks TLS; default: --tls-cert");
+
   wheelwear::server::WorkerOptions worker;
   CLI::App* worker_cmd = app.add_subcommand(
       "worker", "run one job for the daemon (started by the Slurm executor, not by hand)");
   worker_cmd->add_option("--server", worker.server_address, "the daemon's host:port")->required();
   worker_cmd->add_option("--job", worker.job_id, "the job to run")->required();
+  worker_cmd->add_option("--tls-ca", worker.tls_ca, "talk TLS to the daemon, trusting this CA");
   worker_cmd->footer(
       "The job's token comes from WHEELWEAR_WORKER_TOKEN.\nExample:\n"
       "  WHEELWEAR_WORKER_TOKEN=... wheelweard worker --server 10.0.0.5:50651 --job j-0123");

@@ -2,14 +2,28 @@
 
 #include <google/protobuf/util/time_util.h>
 
+#include "server/auth.h"
 #include "server/contact_rpc.h"
 #include "wheelwear/version.h"
 
 namespace wheelwear::server {
 
-grpc::Status WheelwearService::GetServerInfo(grpc::ServerContext* /*context*/,
+grpc::Status WheelwearService::Authorize(const grpc::ServerContext& context) const {
+  if (api_tokens_.empty()) return grpc::Status::OK;
+  const std::string token = BearerToken(context);
+  bool ok = false;
+  for (const auto& t : api_tokens_) ok = SameToken(token, t) || ok;
+  if (ok) return grpc::Status::OK;
+  return {grpc::StatusCode::UNAUTHENTICATED,
+          token.empty() ? "this daemon wants a bearer token (authorization: Bearer <token>; "
+                          "wheelwear --token-file)"
+                        : "the bearer token is not one this daemon accepts"};
+}
+
+grpc::Status WheelwearService::GetServerInfo(grpc::ServerContext* context,
                                              const wheelwear::v1::GetServerInfoRequest* /*request*/,
                                              wheelwear::v1::ServerInfo* response) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   response->set_version(kVersion);
   response->set_api_version(kApiVersion);
   response->set_database_schema_version(database_schema_version_);
@@ -19,9 +33,10 @@ grpc::Status WheelwearService::GetServerInfo(grpc::ServerContext* /*context*/,
   return grpc::Status::OK;
 }
 
-grpc::Status WheelwearService::EvaluateContact(grpc::ServerContext* /*context*/,
+grpc::Status WheelwearService::EvaluateContact(grpc::ServerContext* context,
                                                const wheelwear::v1::EvaluateContactRequest* request,
                                                wheelwear::v1::EvaluateContactResponse* response) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   return server::EvaluateContact(*request, response);
 }
 
@@ -34,28 +49,32 @@ grpc::Status RequireJobId(const std::string& job_id) {
 
 }  // namespace
 
-grpc::Status WheelwearService::SubmitJob(grpc::ServerContext* /*context*/,
+grpc::Status WheelwearService::SubmitJob(grpc::ServerContext* context,
                                          const v1::SubmitJobRequest* request, v1::Job* response) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   return jobs_->Submit(*request, response);
 }
 
-grpc::Status WheelwearService::GetJob(grpc::ServerContext* /*context*/,
+grpc::Status WheelwearService::GetJob(grpc::ServerContext* context,
                                       const v1::GetJobRequest* request, v1::Job* response) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
   return jobs_->Get(request->job_id(), response);
 }
 
-grpc::Status WheelwearService::ListJobs(grpc::ServerContext* /*context*/,
+grpc::Status WheelwearService::ListJobs(grpc::ServerContext* context,
                                         const v1::ListJobsRequest* request,
                                         v1::ListJobsResponse* response) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   if (request->page_size() < 0) {
     return {grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"};
   }
   return jobs_->List(*request, response);
 }
 
-grpc::Status WheelwearService::CancelJob(grpc::ServerContext* /*context*/,
+grpc::Status WheelwearService::CancelJob(grpc::ServerContext* context,
                                          const v1::CancelJobRequest* request, v1::Job* response) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
   return jobs_->Cancel(request->job_id(), response);
 }
@@ -66,6 +85,7 @@ grpc::Status WheelwearService::CancelJob(grpc::ServerContext* /*context*/,
 grpc::Status WheelwearService::WatchJob(grpc::ServerContext* context,
                                         const v1::WatchJobRequest* request,
                                         grpc::ServerWriter<v1::JobEvent>* writer) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
   std::uint64_t after = request->after_seq();
   while (!context->IsCancelled()) {
@@ -85,83 +105,78 @@ grpc::Status WheelwearService::WatchJob(grpc::ServerContext* context,
   return {grpc::StatusCode::CANCELLED, "the watcher went away"};
 }
 
-grpc::Status WheelwearService::GetResult(grpc::ServerContext* /*context*/,
+grpc::Status WheelwearService::GetResult(grpc::ServerContext* context,
                                          const v1::GetResultRequest* request,
                                          v1::Result* response) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
   return jobs_->Result(request->job_id(), response);
 }
 
-grpc::Status WheelwearService::GetWearHistory(grpc::ServerContext* /*context*/,
+grpc::Status WheelwearService::GetWearHistory(grpc::ServerContext* context,
                                               const v1::GetWearHistoryRequest* request,
                                               v1::WearHistory* response) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
   return jobs_->History(*request, response);
 }
 
-grpc::Status WheelwearService::DeleteJob(grpc::ServerContext* /*context*/,
+grpc::Status WheelwearService::DeleteJob(grpc::ServerContext* context,
                                          const v1::DeleteJobRequest* request,
                                          v1::DeleteJobResponse* /*response*/) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
   return jobs_->Delete(request->job_id());
 }
 
-grpc::Status WheelwearService::UploadProfile(grpc::ServerContext* /*context*/,
+grpc::Status WheelwearService::UploadProfile(grpc::ServerContext* context,
                                              const v1::UploadProfileRequest* request,
                                              v1::Profile* response) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   return jobs_->UploadProfile(*request, response);
 }
 
-grpc::Status WheelwearService::GetProfile(grpc::ServerContext* /*context*/,
+grpc::Status WheelwearService::GetProfile(grpc::ServerContext* context,
                                           const v1::GetProfileRequest* request,
                                           v1::Profile* response) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   if (request->name().empty()) return {grpc::StatusCode::INVALID_ARGUMENT, "name: is empty"};
   return jobs_->GetProfile(request->name(), response);
 }
 
-grpc::Status WheelwearService::ListProfiles(grpc::ServerContext* /*context*/,
+grpc::Status WheelwearService::ListProfiles(grpc::ServerContext* context,
                                             const v1::ListProfilesRequest* request,
                                             v1::ListProfilesResponse* response) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   if (request->page_size() < 0) {
     return {grpc::StatusCode::INVALID_ARGUMENT, "page_size: must not be negative"};
   }
   return jobs_->ListProfiles(*request, response);
 }
 
-grpc::Status WheelwearService::DeleteProfile(grpc::ServerContext* /*context*/,
+grpc::Status WheelwearService::DeleteProfile(grpc::ServerContext* context,
                                              const v1::DeleteProfileRequest* request,
                                              v1::DeleteProfileResponse* /*response*/) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   if (request->name().empty()) return {grpc::StatusCode::INVALID_ARGUMENT, "name: is empty"};
   return jobs_->DeleteProfile(request->name());
 }
 
-grpc::Status WheelwearService::SubmitSweep(grpc::ServerContext* /*context*/,
+grpc::Status WheelwearService::SubmitSweep(grpc::ServerContext* context,
                                            const v1::SubmitSweepRequest* request,
                                            v1::Sweep* response) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   return jobs_->SubmitSweep(*request, response);
 }
 
-grpc::Status WheelwearService::GetSweep(grpc::ServerContext* /*context*/,
+grpc::Status WheelwearService::GetSweep(grpc::ServerContext* context,
                                         const v1::GetSweepRequest* request, v1::Sweep* response) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   if (request->sweep_id().empty()) {
     return {grpc::StatusCode::INVALID_ARGUMENT, "sweep_id: must not be empty"};
   }
   return jobs_->GetSweep(request->sweep_id(), response);
 }
-
-namespace {
-
-// The token of "authorization: Bearer <token>", or "".
-std::string BearerToken(const grpc::ServerContext& context) {
-  const auto& md = context.client_metadata();
-  const auto it = md.find("authorization");
-  if (it == md.end()) return "";
-  const std::string value(it->second.data(), it->second.size());
-  constexpr std::string_view kPrefix = "Bearer ";
-  return value.rfind(kPrefix, 0) == 0 ? value.substr(kPrefix.size()) : "";
-}
-
-}  // namespace
 
 grpc::Status WheelwearService::StartWork(grpc::ServerContext* context,
                                          const v1::StartWorkRequest* request,

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <chrono>
+#include <string>
+#include <vector>
 
 #include "server/job_manager.h"
 #include "wheelwear/v1/service.grpc.pb.h"
@@ -11,9 +13,14 @@ namespace wheelwear::server {
 
 class WheelwearService final : public wheelwear::v1::Wheelwear::Service {
  public:
+  // With `api_tokens`, every call but those of the worker protocol (which carry their job's own
+  // token) must bear one of them; none: calls are not authenticated.
   WheelwearService(int database_schema_version, std::chrono::system_clock::time_point started_at,
-                   JobManager* jobs)
-      : database_schema_version_(database_schema_version), started_at_(started_at), jobs_(jobs) {}
+                   JobManager* jobs, std::vector<std::string> api_tokens = {})
+      : database_schema_version_(database_schema_version),
+        started_at_(started_at),
+        jobs_(jobs),
+        api_tokens_(std::move(api_tokens)) {}
 
   grpc::Status GetServerInfo(grpc::ServerContext* context,
                              const wheelwear::v1::GetServerInfoRequest* request,
@@ -58,9 +65,12 @@ class WheelwearService final : public wheelwear::v1::Wheelwear::Service {
                           v1::ReportWorkResponse* response) override;
 
  private:
+  grpc::Status Authorize(const grpc::ServerContext& context) const;
+
   int database_schema_version_;
   std::chrono::system_clock::time_point started_at_;
   JobManager* jobs_;
+  std::vector<std::string> api_tokens_;
 };
 
 }  // namespace wheelwear::server

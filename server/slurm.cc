@@ -113,7 +113,10 @@ bool Slurm::Submit(const std::vector<SlurmTask>& tasks, std::vector<std::string>
         << "i=${SLURM_ARRAY_TASK_ID:-0}\n"
         << "export WHEELWEAR_WORKER_TOKEN=\"${tokens[$i]}\"\n"
         << "exec " << Quote(options_.worker_binary.string()) << " worker --server "
-        << Quote(options_.server_address) << " --job \"${jobs[$i]}\"\n";
+        << Quote(options_.server_address);
+    if (!options_.worker_tls_ca.empty())
+      out << " --tls-ca " << Quote(options_.worker_tls_ca.string());
+    out << " --job \"${jobs[$i]}\"\n";
     if (!out) {
       *error = "cannot write " + script.string();
       return false;

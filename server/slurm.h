@@ -20,6 +20,7 @@ struct SlurmOptions {
   std::filesystem::path worker_binary;  // wheelweard, as compute nodes see it
   std::string server_address;           // host:port the workers reach the daemon at
   std::filesystem::path work_dir;       // batch scripts and the workers' logs
+  std::filesystem::path worker_tls_ca;  // the CA workers trust when the daemon talks TLS
 };
 
 // One wheelwear job in a batch: its id and the worker's bearer token.

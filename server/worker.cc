@@ -1,5 +1,6 @@
 #include "server/worker.h"
 
+#include <fstream>
 #include <thread>
 
 #include <grpcpp/grpcpp.h>
@@ -29,8 +30,14 @@ class Reporter {
     args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
     args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 200);
     args.SetMaxReceiveMessageSize(64 << 20);
-    stub_ = v1::Wheelwear::NewStub(
-        grpc::CreateCustomChannel(o.server_address, grpc::InsecureChannelCredentials(), args));
+    std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
+    if (!o.tls_ca.empty()) {
+      std::ifstream in(o.tls_ca);
+      grpc::SslCredentialsOptions tls;
+      tls.pem_root_certs.assign(std::istreambuf_iterator<char>(in), {});
+      credentials = grpc::SslCredentials(tls);
+    }
+    stub_ = v1::Wheelwear::NewStub(grpc::CreateCustomChannel(o.server_address, credentials, args));
   }
 
   // Calls `rpc` until it answers or fails for good, retrying transient failures.

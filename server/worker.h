@@ -12,7 +12,8 @@ namespace wheelwear::server {
 struct WorkerOptions {
   std::string server_address;  // host:port of the daemon
   std::string job_id;
-  std::string token;  // the job's worker token (WHEELWEAR_WORKER_TOKEN)
+  std::string token;   // the job's worker token (WHEELWEAR_WORKER_TOKEN)
+  std::string tls_ca;  // a CA file: talk TLS to the daemon, trusting it
   // How long to keep retrying a call while the daemon does not answer.
   std::chrono::seconds retry_for{300};
 };

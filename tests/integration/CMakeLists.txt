@@ -60,3 +60,9 @@ wheelwear_add_test(sweep_test SOURCES sweep_test.cc
 target_compile_definitions(sweep_test PRIVATE
   WHEELWEARD_BINARY="$<TARGET_FILE:wheelweard>" WHEELWEAR_BINARY="$<TARGET_FILE:wheelwear>")
 add_dependencies(sweep_test wheelweard wheelwear)
+
+wheelwear_add_test(security_test SOURCES security_test.cc
+  LIBS wheelwear_test_process wheelwear_proto nlohmann_json::nlohmann_json LABELS integration)
+target_compile_definitions(security_test PRIVATE
+  WHEELWEARD_BINARY="$<TARGET_FILE:wheelweard>" WHEELWEAR_BINARY="$<TARGET_FILE:wheelwear>")
+add_dependencies(security_test wheelweard wheelwear)

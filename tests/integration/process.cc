@@ -103,4 +103,31 @@ CommandResult SvgOutline(const std::filesystem::path& svg) {
                      svg.string()});
 }
 
+bool MakeTestPki(const std::filesystem::path& dir, std::string* error) {
+  const auto p = [&](const char* name) { return (dir / name).string(); };
+  std::ofstream(dir / "server.ext") << "subjectAltName=IP:127.0.0.1,DNS:localhost\n";
+  std::ofstream(dir / "client.ext") << "extendedKeyUsage=clientAuth\n";
+  const std::vector<std::vector<std::string>> steps = {
+      {"openssl", "req", "-x509", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1",
+       "-nodes", "-keyout", p("ca.key"), "-out", p("ca.pem"), "-days", "2", "-subj",
+       "/CN=wheelwear test CA"},
+      {"openssl", "req", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes",
+       "-keyout", p("server.key"), "-out", p("server.csr"), "-subj", "/CN=localhost"},
+      {"openssl", "x509", "-req", "-in", p("server.csr"), "-CA", p("ca.pem"), "-CAkey", p("ca.key"),
+       "-CAcreateserial", "-out", p("server.pem"), "-days", "2", "-extfile", p("server.ext")},
+      {"openssl", "req", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes",
+       "-keyout", p("client.key"), "-out", p("client.csr"), "-subj", "/CN=wheelwear test client"},
+      {"openssl", "x509", "-req", "-in", p("client.csr"), "-CA", p("ca.pem"), "-CAkey", p("ca.key"),
+       "-CAcreateserial", "-out", p("client.pem"), "-days", "2", "-extfile", p("client.ext")},
+  };
+  for (const auto& step : steps) {
+    const CommandResult r = RunCommand(step, std::chrono::seconds(30));
+    if (r.exit_code != 0) {
+      *error = "openssl " + step[1] + " failed: " + r.err;
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace wheelwear::testing

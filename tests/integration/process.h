@@ -26,6 +26,11 @@ std::string Slurp(const std::filesystem::path& file);
 // every text element joined by ';'. Exit code non-zero when the file is not well-formed XML.
 CommandResult SvgOutline(const std::filesystem::path& svg);
 
+// A test CA and certificates signed by it, made with the openssl command in `dir`: ca.pem,
+// server.pem/server.key (for 127.0.0.1 and localhost), client.pem/client.key. False with the
+// reason in `error` when openssl fails.
+bool MakeTestPki(const std::filesystem::path& dir, std::string* error);
+
 // A fresh temporary folder, removed with everything in it at destruction.
 class TempDir {
  public:

@@ -230,6 +230,23 @@ TEST_F(SlurmTest, ScancelEndsTheJobCancelledAndCancelJobScancels) {
   EXPECT_EQ(queued, "") << "Slurm still runs " << second_sid;
 }
 
+// A daemon with TLS and API tokens: the workers talk TLS (trusting --slurm-worker-tls-ca) with
+// their job's own token, and the job runs as usual.
+TEST_F(SlurmTest, WorkersReachADaemonWithTlsAndTokens) {
+  std::string error;
+  ASSERT_TRUE(MakeTestPki(dir_.path(), &error)) << error;
+  const auto pki = [&](const char* name) { return (dir_.path() / name).string(); };
+  const std::string tokens = (dir_.path() / "tokens").string();
+  std::ofstream(tokens) << "api-token\n";
+  auto d =
+      SlurmDaemon("data", {"--tls-cert", pki("server.pem"), "--tls-key", pki("server.key"),
+                           "--slurm-worker-tls-ca", pki("ca.pem"), "--auth-token-file", tokens});
+  const auto r = Cli(*d, {"--tls-ca", pki("ca.pem"), "--token-file", tokens, "submit",
+                          WriteFile("case.json", Case(1.0)), "--watch"});
+  EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_THAT(r.out, HasSubstr("SUCCEEDED"));
+}
+
 // Settings reach sbatch: a partition the cluster does not have fails the job with sbatch's
 // message, and nothing is left queued.
 TEST_F(SlurmTest, ASubmissionSlurmRefusesFailsTheJobWithSbatchsMessage) {

@@ -1,0 +1,55 @@
+#include "server/auth.h"
+
+#include <cstdio>
+#include <fstream>
+#include <random>
+
+namespace wheelwear::server {
+
+std::string BearerToken(const grpc::ServerContext& context) {
+  const auto& md = context.client_metadata();
+  const auto it = md.find("authorization");
+  if (it == md.end()) return "";
+  const std::string value(it->second.data(), it->second.size());
+  constexpr std::string_view kPrefix = "Bearer ";
+  return value.rfind(kPrefix, 0) == 0 ? value.substr(kPrefix.size()) : "";
+}
+
+bool SameToken(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;  // no early exit
+  for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+std::string NewToken() {
+  std::random_device rd;
+  std::string token;
+  for (int i = 0; i < 4; ++i) {
+    char part[9];
+    std::snprintf(part, sizeof part, "%08x", rd());
+    token += part;
+  }
+  return token;
+}
+
+bool LoadTokenFile(const std::string& path, std::vector<std::string>* tokens, std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = "--auth-token-file: cannot read " + path;
+    return false;
+  }
+  for (std::string line; std::getline(in, line);) {
+    const size_t a = line.find_first_not_of(" \t\r");
+    if (a == std::string::npos || line[a] == '#') continue;
+    const size_t b = line.find_last_not_of(" \t\r");
+    tokens->push_back(line.substr(a, b - a + 1));
+  }
+  if (tokens->empty()) {
+    *error = "--auth-token-file: " + path + " holds no token";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace wheelwear::server

@@ -1,0 +1,25 @@
+// Bearer tokens: the daemon's API tokens (--auth-token-file) and the per-job tokens of the
+// workers an executor starts. Compared in constant time.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <grpcpp/server_context.h>
+
+namespace wheelwear::server {
+
+// The token of the call's "authorization: Bearer <token>" metadata, or "".
+std::string BearerToken(const grpc::ServerContext& context);
+
+// Equality whose time does not depend on where the strings differ.
+bool SameToken(const std::string& a, const std::string& b);
+
+// 128 random bits from the system's source, as 32 hex digits.
+std::string NewToken();
+
+// A token file: one token per line; blank lines and lines starting with # are skipped. False
+// with one readable line when the file cannot be read or holds no token.
+bool LoadTokenFile(const std::string& path, std::vector<std::string>* tokens, std::string* error);
+
+}  // namespace wheelwear::server
