@@ -122,9 +122,8 @@ JobManager::JobManager(storage::Database* db, const JobManagerOptions& options)
     : db_(db), options_(options) {
   if (options_.executor == "slurm") slurm_ = std::make_unique<Slurm>(options_.slurm);
   // Jobs left by an earlier run. Queued ones are queued again. Those handed to Slurm are followed
-  // again where they are (their workers retry their reports until the daemon is back). A job
-  // that ran in a local worker cannot resume yet (no checkpoints), so it is failed with that
-  // reason.
+  // again where they are (their workers retry their reports until the daemon is back). Those a
+  // local worker was running are replayed (below).
   storage::JobStore jobs(db_);
   for (v1::JobState state : {v1::JOB_STATE_QUEUED, v1::JOB_STATE_RUNNING}) {
     storage::JobFilter f;
@@ -143,12 +142,15 @@ JobManager::JobManager(storage::Database* db, const JobManagerOptions& options)
         handed_.insert(j.job_id());
       } else if (state == v1::JOB_STATE_QUEUED) {
         queue_.push_back(j.job_id());
+      } else if (!handed && slurm_ == nullptr) {
+        // Interrupted (a crash, kill -9, or a stop): run again, ahead of the queue. The run is
+        // deterministic, so replaying it reproduces the events already stored, which are
+        // skipped, and then goes on to the same end as an uninterrupted run.
+        replay_[j.job_id()] = StoredRunEvents(j.job_id());
+        queue_.push_front(j.job_id());
       } else {
         ChangeState(j.job_id(), v1::JOB_STATE_FAILED,
-                    handed
-                        ? "the daemon restarted with an executor other than the one running the job"
-                        : "the daemon stopped while the job ran; resuming from checkpoints is not "
-                          "available yet");
+                    "the daemon restarted with an executor other than the one running the job");
       }
     }
   }
@@ -248,7 +250,27 @@ void JobManager::Emit(const std::string& job_id, v1::JobEvent event) {
   event_cv_.notify_all();
 }
 
+std::uint64_t JobManager::StoredRunEvents(const std::string& id) {
+  std::uint64_t count = 0;
+  std::uint64_t after = 0;
+  while (true) {
+    std::vector<v1::JobEvent> page;
+    if (!storage::EventLog(db_).ReadAfter(id, after, 1000, &page).ok() || page.empty()) break;
+    for (const auto& e : page) count += e.has_progress() || e.has_snapshot() ? 1u : 0u;
+    after = page.back().seq();
+  }
+  return count;
+}
+
 void JobManager::Ingest(const std::string& id, const v1::JobEvent& e) {
+  // The event and what it carries commit together: a crash leaves both or neither.
+  db_->Transaction("taking in an event of " + id, [&] {
+    IngestLocked(id, e);
+    return storage::Status::Ok();
+  });
+}
+
+void JobManager::IngestLocked(const std::string& id, const v1::JobEvent& e) {
   switch (e.event_case()) {
     case v1::JobEvent::kProgress:
       storage::JobStore(db_).SetProgress(id, e.progress().fraction());
@@ -307,29 +329,48 @@ void JobManager::Work() {
 void JobManager::RunLocal(const std::string& id) {
   v1::Job job;
   simulation::Case c;
+  std::uint64_t skip = 0;  // events a replay reproduces and does not store again
+  bool replay = false;
+  // Runnable: queued, or interrupted and to be replayed.
+  auto runnable = [&] {
+    return job.state() == v1::JOB_STATE_QUEUED || (replay && job.state() == v1::JOB_STATE_RUNNING);
+  };
   {
     std::lock_guard lock(mu_);
-    if (!storage::JobStore(db_).Get(id, &job).ok() || job.state() != v1::JOB_STATE_QUEUED) return;
+    if (auto it = replay_.find(id); it != replay_.end()) {
+      replay = true;
+      skip = it->second;
+      replay_.erase(it);
+    }
+    if (!storage::JobStore(db_).Get(id, &job).ok() || !runnable()) return;
   }
   const std::optional<std::string> invalid = jobspec::ToCase(job.spec(), Profiles(), &c);
   {
     std::lock_guard lock(mu_);
     // Cancelled (or deleted) while its spec was being read: a queued job's cancellation is final.
-    if (!storage::JobStore(db_).Get(id, &job).ok() || job.state() != v1::JOB_STATE_QUEUED) return;
+    if (!storage::JobStore(db_).Get(id, &job).ok() || !runnable()) return;
     if (cancel_requested_.count(id) != 0) return;
     if (invalid) return ChangeState(id, v1::JOB_STATE_FAILED, *invalid);
-    ChangeState(id, v1::JOB_STATE_RUNNING, "");
+    ChangeState(id, v1::JOB_STATE_RUNNING,
+                replay ? "resumed after the daemon stopped: replaying the run from its start, "
+                         "skipping its " +
+                             std::to_string(skip) + " stored progress and snapshot events"
+                       : "");
   }
   const JobRunOutcome outcome = RunJob(c, [&](v1::JobEvent e) {
     std::lock_guard lock(mu_);
     if (stopping_ || cancel_requested_.count(id) != 0) return false;
+    if (skip > 0) {
+      --skip;  // stored before the interruption
+      return true;
+    }
     Ingest(id, e);
     return true;
   });
   std::lock_guard lock(mu_);
   if (outcome.cancelled && stopping_ && cancel_requested_.count(id) == 0) {
     // Interrupted by the daemon's shutdown, not by a user: the job stays RUNNING in the
-    // database and the next start deals with it as with a crash.
+    // database and the next start replays it, as after a crash.
     spdlog::info("job {} interrupted by shutdown", id);
     return;
   }
@@ -776,7 +817,7 @@ grpc::Status JobManager::ReportWork(const std::string& token, const v1::ReportWo
       const bool fresh = seq++ > record.reported_seq;
       // Only the end of the run is the worker's to say; RUNNING was set by StartWork.
       const bool own = e.event_case() != v1::JobEvent::kState || Terminal(e.state().state());
-      if (fresh && own) Ingest(id, e);
+      if (fresh && own) IngestLocked(id, e);
     }
     return storage::ExecutorStore(db_).SetReportedSeq(id, std::max(last, record.reported_seq));
   });

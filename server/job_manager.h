@@ -98,6 +98,10 @@ class JobManager {
   // Takes in one event of a running job, storing what it carries (progress, snapshot, result,
   // state), then emits it. Called with mu_ held.
   void Ingest(const std::string& job_id, const v1::JobEvent& event);
+  // The same, inside the caller's transaction.
+  void IngestLocked(const std::string& job_id, const v1::JobEvent& event);
+  // How many progress and snapshot events of a job are stored: what a replay skips.
+  std::uint64_t StoredRunEvents(const std::string& job_id);
   // Moves a job to `state` with `reason` (a state event, ingested). Called with mu_ held.
   void ChangeState(const std::string& job_id, v1::JobState state, const std::string& reason);
   grpc::Status GetSweepLocked(const std::string& sweep_id, v1::Sweep* sweep);
@@ -118,6 +122,8 @@ class JobManager {
   std::deque<std::string> queue_;
   std::set<std::string> cancel_requested_;
   std::map<std::string, std::uint64_t> last_seq_;
+  // Interrupted local jobs to replay, with the number of their run's events already stored.
+  std::map<std::string, std::uint64_t> replay_;
   int running_ = 0;
   bool stopping_ = false;
   std::vector<std::thread> workers_;

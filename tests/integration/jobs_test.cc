@@ -409,8 +409,9 @@ TEST_F(JobsTest, StoredProfilesAndDeletion) {
 }
 
 // kill -9 in the middle of a job: the database stays readable, the job that was running is
-// failed with the reason (no checkpoint resume yet), and the job queued behind it still runs.
-TEST_F(JobsTest, SurvivesKillNineMidJob) {
+// resumed (replayed, skipping what was stored) and ends with exactly the result of an
+// uninterrupted run, with every event once; the job queued behind it still runs.
+TEST_F(JobsTest, SurvivesKillNineMidJobWithTheResultOfAnUninterruptedRun) {
   ASSERT_EQ(daemon_->Stop(SIGTERM, std::chrono::seconds(10)), 0);
   Start({"--workers", "1"});
   auto submit = [&](double simulated_time_s) {
@@ -422,18 +423,26 @@ TEST_F(JobsTest, SurvivesKillNineMidJob) {
     EXPECT_TRUE(stub_->SubmitJob(&context, request, &job).ok());
     return job.job_id();
   };
-  const std::string long_job = submit(600);
+  auto result_of = [&](const std::string& id) {
+    grpc::ClientContext context;
+    v1::GetResultRequest r;
+    r.set_job_id(id);
+    v1::Result result;
+    EXPECT_TRUE(stub_->GetResult(&context, r, &result).ok());
+    return result;
+  };
+  const std::string long_job = submit(8);
   const std::string queued_job = submit(1);
   {
-    // Wait for the long job's first progress report: it is running and writing.
+    // Wait for the long job's third progress report: it is running and has stored snapshots.
     grpc::ClientContext context;
     v1::WatchJobRequest request;
     request.set_job_id(long_job);
     auto reader = stub_->WatchJob(&context, request);
     v1::JobEvent e;
-    while (reader->Read(&e) && !e.has_progress()) {
-    }
-    ASSERT_TRUE(e.has_progress());
+    int progress = 0;
+    while (progress < 3 && reader->Read(&e)) progress += e.has_progress() ? 1 : 0;
+    ASSERT_EQ(progress, 3);
     context.TryCancel();
   }
   daemon_->Stop(SIGKILL, std::chrono::seconds(10));
@@ -441,9 +450,28 @@ TEST_F(JobsTest, SurvivesKillNineMidJob) {
 
   const auto long_events = WatchAll(long_job);
   ASSERT_FALSE(long_events.empty());
-  EXPECT_EQ(long_events.back().state().state(), v1::JOB_STATE_FAILED);
-  EXPECT_THAT(long_events.back().state().reason(), HasSubstr("daemon stopped"));
-  for (size_t i = 0; i < long_events.size(); ++i) EXPECT_EQ(long_events[i].seq(), i + 1);
+  EXPECT_EQ(long_events.back().state().state(), v1::JOB_STATE_SUCCEEDED);
+  int results = 0;
+  int snapshots = 0;
+  bool resumed = false;
+  for (size_t i = 0; i < long_events.size(); ++i) {
+    EXPECT_EQ(long_events[i].seq(), i + 1);
+    results += long_events[i].has_result() ? 1 : 0;
+    snapshots += long_events[i].has_snapshot() ? 1 : 0;
+    resumed = resumed || (long_events[i].has_state() &&
+                          long_events[i].state().reason().find("resumed") != std::string::npos);
+  }
+  EXPECT_TRUE(resumed);
+  EXPECT_EQ(results, 1);
+  const v1::Result resumed_result = result_of(long_job);
+  int changes = 0;
+  for (const auto& w : resumed_result.wheels()) changes += static_cast<int>(w.profile_changes());
+  EXPECT_EQ(snapshots, changes + 4);  // each wheel's new profile, then one per change, once
+
+  // The same case run without interruption gives the same result, to the bit.
+  const std::string again = submit(8);
+  EXPECT_EQ(WatchAll(again).back().state().state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(result_of(again).SerializeAsString(), resumed_result.SerializeAsString());
   const auto queued_events = WatchAll(queued_job);
   ASSERT_FALSE(queued_events.empty());
   EXPECT_EQ(queued_events.back().state().state(), v1::JOB_STATE_SUCCEEDED);
