@@ -1,9 +1,11 @@
 // Commands about the daemon itself: health, version, services.
+#include <cstdio>
 #include <iostream>
 #include <memory>
 
 #include <nlohmann/json.hpp>
 
+#include "client/call.h"
 #include "client/cli.h"
 #include "client/connection.h"
 #include "wheelwear/v1/service.grpc.pb.h"
@@ -75,6 +77,46 @@ void RegisterServerCommands(CLI::App& app, const GlobalOptions& global) {
     grpc::Status status = ListServices(*channel, Timeout(global), &names);
     if (!status.ok()) Unreachable(address, status);
     for (const auto& n : names) std::cout << n << "\n";
+  });
+
+  auto* status = app.add_subcommand(
+      "status", "What the daemon is doing: queue, running jobs, throughput, limits");
+  auto status_json = std::make_shared<bool>(false);
+  status->add_flag("--json", *status_json, "one JSON object");
+  status->footer("Example:\n  wheelwear status --json");
+  status->callback([&global, status_json]() {
+    const Call call = Connect(global);
+    const auto s =
+        call.Unary(&wheelwear::v1::Wheelwear::Stub::GetStatus, wheelwear::v1::GetStatusRequest{});
+    nlohmann::json by_state = nlohmann::json::object();
+    for (const auto& [k, v] : s.jobs_by_state()) by_state[k] = v;
+    if (*status_json) {
+      const auto& l = s.limits();
+      std::cout << nlohmann::json{{"executor", s.executor()},
+                                  {"workers", s.workers()},
+                                  {"queue_length", s.queue_length()},
+                                  {"running", s.running()},
+                                  {"jobs_by_state", by_state},
+                                  {"jobs_ended_recently", s.jobs_ended_recently()},
+                                  {"jobs_per_minute", s.jobs_per_minute()},
+                                  {"simulated_s_per_wall_s", s.simulated_s_per_wall_s()},
+                                  {"uptime_s", s.uptime_s()},
+                                  {"limits",
+                                   {{"max_queue", l.max_queue()},
+                                    {"max_sweep_jobs", l.max_sweep_jobs()},
+                                    {"max_profile_points", l.max_profile_points()},
+                                    {"max_simulated_time_s", l.max_simulated_time_s()},
+                                    {"max_message_bytes", l.max_message_bytes()}}}}
+                       .dump()
+                << "\n";
+      return;
+    }
+    std::printf("executor %s, %u workers, up %.0f s\n", s.executor().c_str(), s.workers(),
+                s.uptime_s());
+    std::printf("queue %u, running %u; stored:", s.queue_length(), s.running());
+    for (const auto& [k, v] : s.jobs_by_state()) std::printf(" %s %u", k.c_str(), v);
+    std::printf("\nlast 10 min: %u jobs ended, %.2f jobs/min, %.2f simulated s per s\n",
+                s.jobs_ended_recently(), s.jobs_per_minute(), s.simulated_s_per_wall_s());
   });
 }
 

@@ -15,6 +15,12 @@ struct DaemonConfig {
   std::filesystem::path port_file;  // empty: none
   int workers = 0;                  // jobs run at once; 0: one per core
   std::string executor = "local";   // "local" or "slurm"
+  // Limits, each settable (docs/operations.md).
+  size_t max_queue = 1000;
+  size_t max_sweep_jobs = 1000;
+  size_t max_profile_points = 20000;
+  double max_simulated_time_s = 3600;
+  size_t max_message_bytes = 16 << 20;
   // TLS: the server's certificate chain and key (PEM files); with a client CA, clients must
   // present a certificate it signed. Empty: plaintext.
   std::filesystem::path tls_cert;

@@ -53,6 +53,11 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
                             ? config.workers
                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   job_options.executor = config.executor;
+  job_options.max_queue = config.max_queue;
+  job_options.max_sweep_jobs = config.max_sweep_jobs;
+  job_options.max_profile_points = config.max_profile_points;
+  job_options.max_simulated_time_s = config.max_simulated_time_s;
+  job_options.max_message_bytes = config.max_message_bytes;
   job_options.slurm = config.slurm;
   if (job_options.slurm.work_dir.empty()) job_options.slurm.work_dir = config.data_dir / "slurm";
   if (job_options.slurm.worker_binary.empty()) {
@@ -97,6 +102,8 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
   grpc::ServerBuilder builder;
   builder.AddListeningPort(config.listen_address, credentials, &port_);
   builder.RegisterService(service_.get());
+  builder.SetMaxReceiveMessageSize(static_cast<int>(config.max_message_bytes));
+  builder.SetMaxSendMessageSize(static_cast<int>(config.max_message_bytes));
   server_ = builder.BuildAndStart();
   if (server_ == nullptr || port_ == 0) {
     *error = "cannot listen on " + config.listen_address + " (address in use or invalid)";

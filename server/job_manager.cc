@@ -208,7 +208,28 @@ bool JobManager::Terminal(v1::JobState s) const {
          s == v1::JOB_STATE_CANCELLED || s == v1::JOB_STATE_STOPPED;
 }
 
+grpc::Status JobManager::CheckLimits(const v1::JobSpec& spec, const std::string& field) const {
+  if (spec.simulated_time_s() > options_.max_simulated_time_s) {
+    return {grpc::StatusCode::INVALID_ARGUMENT,
+            field + "simulated_time_s: more than this daemon's limit of " +
+                std::to_string(options_.max_simulated_time_s) + " s (--max-simulated-time-s; got " +
+                std::to_string(spec.simulated_time_s()) + ")"};
+  }
+  for (const auto& [name, ref] : {std::pair{"wheel_profile", &spec.wheel_profile()},
+                                  std::pair{"rail_profile", &spec.rail_profile()}}) {
+    if (ref->ref_case() == v1::ProfileRef::kInline &&
+        static_cast<size_t>(ref->inline_().y_m_size()) > options_.max_profile_points) {
+      return {grpc::StatusCode::INVALID_ARGUMENT,
+              field + name + ".inline.y_m: " + std::to_string(ref->inline_().y_m_size()) +
+                  " points, more than this daemon's limit of " +
+                  std::to_string(options_.max_profile_points) + " (--max-profile-points)"};
+    }
+  }
+  return grpc::Status::OK;
+}
+
 grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* job) {
+  if (grpc::Status s = CheckLimits(request.spec(), "spec."); !s.ok()) return s;
   // Validate the whole spec before accepting it; profiles by name may be built-in or stored.
   simulation::Case c;
   if (auto error = jobspec::ToCase(request.spec(), Profiles(), &c)) {
@@ -288,6 +309,11 @@ void JobManager::IngestLocked(const std::string& id, const v1::JobEvent& e) {
       }
       storage::JobStore(db_).SetState(id, state, e.state().reason(), NowMs());
       if (Terminal(state)) {
+        v1::Job job;
+        if (storage::JobStore(db_).Get(id, &job).ok()) {
+          ended_.emplace_back(std::chrono::steady_clock::now(),
+                              job.progress() * job.spec().simulated_time_s());
+        }
         cancel_requested_.erase(id);
         handed_.erase(id);
         ended_in_slurm_.erase(id);
@@ -538,6 +564,12 @@ grpc::Status JobManager::UploadProfile(const v1::UploadProfileRequest& request,
                                                     " values for " + std::to_string(in.y_m_size()) +
                                                     " y_m values"};
   }
+  if (static_cast<size_t>(in.y_m_size()) > options_.max_profile_points) {
+    return {grpc::StatusCode::INVALID_ARGUMENT, "profile.y_m: " + std::to_string(in.y_m_size()) +
+                                                    " points, more than this daemon's limit of " +
+                                                    std::to_string(options_.max_profile_points) +
+                                                    " (--max-profile-points)"};
+  }
   if (profile::BuiltinProfile(in.name())) {
     return {grpc::StatusCode::ALREADY_EXISTS,
             "profile.name: \"" + in.name() + "\" is a built-in profile"};
@@ -657,6 +689,7 @@ grpc::Status JobManager::SubmitSweep(const v1::SubmitSweepRequest& request, v1::
     if (auto error = jobspec::ParseCaseJson(spec_json.dump(), job.mutable_spec())) {
       return {grpc::StatusCode::INVALID_ARGUMENT, field + *error};
     }
+    if (grpc::Status s = CheckLimits(job.spec(), field + "spec."); !s.ok()) return s;
     simulation::Case c;
     if (auto error = jobspec::ToCase(job.spec(), lookup, &c)) {
       return {grpc::StatusCode::INVALID_ARGUMENT, field + "spec." + *error};
@@ -935,6 +968,38 @@ void JobManager::ReconcileWithSlurm() {
       ChangeState(id, v1::JOB_STATE_FAILED, "the worker stopped before the job ended: " + what);
     }
   }
+}
+
+grpc::Status JobManager::Status(v1::ServerStatus* status) {
+  std::lock_guard lock(mu_);
+  status->set_executor(slurm_ != nullptr ? "slurm" : "local");
+  status->set_workers(slurm_ != nullptr ? 0u : static_cast<std::uint32_t>(workers_.size()));
+  status->set_queue_length(static_cast<std::uint32_t>(queue_.size()));
+  std::map<std::string, std::uint32_t> counts;
+  if (storage::Status s = storage::JobStore(db_).CountByState(&counts); !s.ok()) return ToGrpc(s);
+  for (const auto& [state, n] : counts) (*status->mutable_jobs_by_state())[state] = n;
+  status->set_running(counts.count("RUNNING") != 0 ? counts["RUNNING"] : 0u);
+  const auto now = std::chrono::steady_clock::now();
+  constexpr auto kWindow = std::chrono::minutes(10);
+  while (!ended_.empty() && now - ended_.front().first > kWindow) ended_.pop_front();
+  const double window_s =
+      std::chrono::duration<double>(
+          std::min<std::chrono::steady_clock::duration>(now - started_, kWindow))
+          .count();
+  double simulated = 0;
+  for (const auto& e : ended_) simulated += e.second;
+  status->set_jobs_ended_recently(static_cast<std::uint32_t>(ended_.size()));
+  status->set_jobs_per_minute(window_s > 0 ? 60.0 * static_cast<double>(ended_.size()) / window_s
+                                           : 0);
+  status->set_simulated_s_per_wall_s(window_s > 0 ? simulated / window_s : 0);
+  status->set_uptime_s(std::chrono::duration<double>(now - started_).count());
+  auto* l = status->mutable_limits();
+  l->set_max_queue(static_cast<std::uint32_t>(options_.max_queue));
+  l->set_max_sweep_jobs(static_cast<std::uint32_t>(options_.max_sweep_jobs));
+  l->set_max_profile_points(static_cast<std::uint32_t>(options_.max_profile_points));
+  l->set_max_simulated_time_s(options_.max_simulated_time_s);
+  l->set_max_message_bytes(static_cast<std::uint32_t>(options_.max_message_bytes));
+  return grpc::Status::OK;
 }
 
 size_t JobManager::queue_length() {

@@ -31,6 +31,9 @@ struct JobManagerOptions {
   int workers = 2;
   size_t max_queue = 1000;
   size_t max_sweep_jobs = 1000;
+  size_t max_profile_points = 20000;    // in an upload or an inline profile
+  double max_simulated_time_s = 3600;   // of one job
+  size_t max_message_bytes = 16 << 20;  // enforced by the gRPC server; reported here
   // "local": the pool of `workers` threads; "slurm": every job goes to Slurm as an array task.
   std::string executor = "local";
   SlurmOptions slurm;
@@ -83,6 +86,7 @@ class JobManager {
   // Stops taking jobs, asks running ones to stop, waits for the workers.
   void Shutdown();
 
+  grpc::Status Status(v1::ServerStatus* status);
   size_t queue_length();
   int running();
 
@@ -109,6 +113,8 @@ class JobManager {
   grpc::Status Authorize(const std::string& job_id, const std::string& token,
                          storage::ExecutorJob* record);
   bool Terminal(v1::JobState state) const;
+  // The daemon's own limits on a spec (beyond its validity): INVALID_ARGUMENT naming the field.
+  grpc::Status CheckLimits(const v1::JobSpec& spec, const std::string& field) const;
   // Profile lookup for jobspec::ToCase; call without mu_ held.
   jobspec::ProfileLookup Profiles();
   // The queued or running job naming profile `name`, if any. Called with mu_ held.
@@ -132,6 +138,9 @@ class JobManager {
   std::unique_ptr<Slurm> slurm_;
   std::set<std::string> handed_;
   std::map<std::string, std::chrono::steady_clock::time_point> ended_in_slurm_;
+  // Throughput: jobs ended in the last 10 minutes, with their simulated time.
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  std::deque<std::pair<std::chrono::steady_clock::time_point, double>> ended_;
 };
 
 }  // namespace wheelwear::server

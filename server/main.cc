@@ -58,6 +58,25 @@ int main(int argc, char** argv) {
                  "folder of batch scripts and worker logs (shared with the nodes if they write "
                  "logs there); default: DATA_DIR/slurm");
 
+  app.add_option("--max-queue", config.max_queue,
+                 "jobs waiting at most (RESOURCE_EXHAUSTED beyond)")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--max-sweep-jobs", config.max_sweep_jobs, "combinations of one sweep at most")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--max-profile-points", config.max_profile_points,
+                 "points of an uploaded or inline profile at most")
+      ->check(CLI::Range(20, 20000))
+      ->capture_default_str();
+  app.add_option("--max-simulated-time-s", config.max_simulated_time_s,
+                 "simulated time of one job at most, in seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-message-bytes", config.max_message_bytes,
+                 "size of one gRPC message at most, in bytes")
+      ->check(CLI::Range(65536, 1 << 30))
+      ->capture_default_str();
   app.add_option("--tls-cert", config.tls_cert, "serve TLS with this certificate chain (PEM)")
       ->check(CLI::ExistingFile);
   app.add_option("--tls-key", config.tls_key, "the private key of --tls-cert (PEM)")

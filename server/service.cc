@@ -33,6 +33,13 @@ grpc::Status WheelwearService::GetServerInfo(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
+grpc::Status WheelwearService::GetStatus(grpc::ServerContext* context,
+                                         const v1::GetStatusRequest* /*request*/,
+                                         v1::ServerStatus* response) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
+  return jobs_->Status(response);
+}
+
 grpc::Status WheelwearService::EvaluateContact(grpc::ServerContext* context,
                                                const wheelwear::v1::EvaluateContactRequest* request,
                                                wheelwear::v1::EvaluateContactResponse* response) {

@@ -26,6 +26,8 @@ class WheelwearService final : public wheelwear::v1::Wheelwear::Service {
                              const wheelwear::v1::GetServerInfoRequest* request,
                              wheelwear::v1::ServerInfo* response) override;
 
+  grpc::Status GetStatus(grpc::ServerContext* context, const v1::GetStatusRequest* request,
+                         v1::ServerStatus* response) override;
   grpc::Status EvaluateContact(grpc::ServerContext* context,
                                const wheelwear::v1::EvaluateContactRequest* request,
                                wheelwear::v1::EvaluateContactResponse* response) override;

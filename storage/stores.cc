@@ -305,6 +305,13 @@ Status JobStore::List(const JobFilter& f, std::vector<Job>* out) {
   return rc == SQLITE_DONE ? Status::Ok() : SqliteStatus(db_->handle(), rc, "listing jobs");
 }
 
+Status JobStore::CountByState(std::map<std::string, std::uint32_t>* out) {
+  Statement st(db_->handle(), "SELECT state, count(*) FROM jobs GROUP BY state");
+  int rc;
+  while ((rc = st.Step()) == SQLITE_ROW) (*out)[st.Text(0)] = static_cast<std::uint32_t>(st.Int(1));
+  return rc == SQLITE_DONE ? Status::Ok() : SqliteStatus(db_->handle(), rc, "counting jobs");
+}
+
 Status JobStore::Delete(const std::string& job_id) {
   Statement st(db_->handle(), "DELETE FROM jobs WHERE job_id = ?");
   st.Bind(1, job_id);

@@ -51,6 +51,8 @@ class JobStore {
                   const std::string& error, std::int64_t now_ms);
   Status SetProgress(const std::string& job_id, double progress);
   Status List(const JobFilter& filter, std::vector<wheelwear::v1::Job>* out);
+  // How many jobs are in each state ("QUEUED" -> n).
+  Status CountByState(std::map<std::string, std::uint32_t>* out);
   // Deletes the job and, by cascade, its events, snapshots, result and checkpoint.
   Status Delete(const std::string& job_id);
 

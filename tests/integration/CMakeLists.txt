@@ -66,3 +66,9 @@ wheelwear_add_test(security_test SOURCES security_test.cc
 target_compile_definitions(security_test PRIVATE
   WHEELWEARD_BINARY="$<TARGET_FILE:wheelweard>" WHEELWEAR_BINARY="$<TARGET_FILE:wheelwear>")
 add_dependencies(security_test wheelweard wheelwear)
+
+wheelwear_add_test(limits_test SOURCES limits_test.cc
+  LIBS wheelwear_test_process nlohmann_json::nlohmann_json LABELS integration)
+target_compile_definitions(limits_test PRIVATE
+  WHEELWEARD_BINARY="$<TARGET_FILE:wheelweard>" WHEELWEAR_BINARY="$<TARGET_FILE:wheelwear>")
+add_dependencies(limits_test wheelweard wheelwear)
