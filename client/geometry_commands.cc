@@ -115,12 +115,6 @@ json PointJson(const geometry::SideContact& s) {
   return j;
 }
 
-std::vector<double> ConicityAmplitudes(double max_shift_m) {
-  std::vector<double> a;
-  for (double x = 1e-3; x <= max_shift_m - 1e-3 + 1e-12; x += 5e-4) a.push_back(x);
-  return a;
-}
-
 Figure GeometryFigure(const geometry::ContactTable& t, const std::string& title) {
   Figure f;
   f.title = title;
@@ -234,7 +228,7 @@ void RunGeometry(const GeometryOptionsCli& o) {
     ys.push_back(r.y_w_m);
     dr.push_back(r.delta_r_m);
   }
-  const auto amps = ConicityAmplitudes(o.max_shift_m);
+  const auto amps = geometry::ConicityAmplitudes(o.max_shift_m);
   const auto con = geometry::EquivalentConicity(ys, dr, amps);
   if (!o.plot.empty()) {
     std::string error;
@@ -343,7 +337,7 @@ void RunConicity(const std::string& file, const std::string& format, double y0_m
     }
   }
   const double range = std::min(-ys.front(), ys.back());
-  const auto amps = ConicityAmplitudes(std::max(range, 1.5e-3) + 1e-3);
+  const auto amps = geometry::ConicityAmplitudes(std::max(range, 1.5e-3) + 1e-3);
   const auto con = geometry::EquivalentConicity(ys, dr, amps);
   if (format == "json") {
     json out = json::array();

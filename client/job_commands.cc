@@ -12,6 +12,7 @@
 #include "client/call.h"
 #include "client/cli.h"
 #include "client/connection.h"
+#include "client/run_outputs.h"
 #include "client/summary.h"
 #include "client/svg_plot.h"
 #include "jobspec/jobspec.h"
@@ -71,6 +72,61 @@ jobspec::ProfileLookup ServerProfiles(const Call& call) {
   };
 }
 
+v1::Job GetJob(const Call& call, const std::string& id) {
+  v1::GetJobRequest request;
+  request.set_job_id(id);
+  return call.Unary(&v1::Wheelwear::Stub::GetJob, request);
+}
+
+// A stored job's case, its defaults resolved (summary.json needs it).
+simulation::Case JobCase(const Call& call, const v1::Job& job) {
+  simulation::Case c;
+  if (auto error = jobspec::ToCase(job.spec(), ServerProfiles(call), &c)) {
+    throw CommandError{kExitUnreachable, "job " + job.job_id() + ": " + *error};
+  }
+  return c;
+}
+
+// What `wheelwear run` would hold at the end of the job's run, read back from the daemon: the
+// time history and, for wear runs, every profile of every wheel.
+simulation::CaseResult StoredRun(const Call& call, const v1::Job& job, const v1::Result& result) {
+  simulation::CaseResult r;
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + 10 * call.timeout);
+  v1::GetTimeHistoryRequest request;
+  request.set_job_id(job.job_id());
+  auto reader = call.stub->GetTimeHistory(&context, request);
+  v1::HistoryChunk chunk;
+  while (reader->Read(&chunk)) {
+    if (r.history.columns.empty())
+      r.history.columns.assign(chunk.columns().begin(), chunk.columns().end());
+    r.history.values.insert(r.history.values.end(), chunk.values().begin(), chunk.values().end());
+  }
+  if (grpc::Status s = reader->Finish(); !s.ok()) call.Fail(s);
+  for (const auto& w : result.wheels()) {
+    const int index = static_cast<int>(w.wheel()) - 1;
+    if (index < 0 || index > 3) continue;
+    r.wheels[index].profile_changes = static_cast<int>(w.profile_changes());
+    v1::GetWearHistoryRequest h;
+    h.set_job_id(job.job_id());
+    h.set_wheel(w.wheel());
+    const v1::WearHistory history = call.Unary(&v1::Wheelwear::Stub::GetWearHistory, h);
+    for (const auto& snap : history.snapshots()) {
+      simulation::ProfileSnapshot s;
+      s.wheel = index;
+      s.sequence = static_cast<int>(snap.sequence());
+      s.simulated_time_s = snap.simulated_time_s();
+      s.distance_m = snap.distance_m();
+      s.wear_volume_m3 = snap.wear_volume_m3();
+      s.profile.y_m.assign(snap.y_m().begin(), snap.y_m().end());
+      s.profile.z_m.assign(snap.z_m().begin(), snap.z_m().end());
+      s.profile.name = std::string(WheelName(w.wheel())) + "-" + std::to_string(s.sequence);
+      r.snapshots.push_back(std::move(s));
+    }
+  }
+  return r;
+}
+
 void PrintResult(const v1::Result& r) {
   std::printf("%s after %.2f s (%.1f m)%s%s\n", r.status().c_str(), r.simulated_time_s(),
               r.distance_m(), r.reason().empty() ? "" : ": ", r.reason().c_str());
@@ -126,6 +182,12 @@ v1::JobState Watch(const GlobalOptions& global, const std::string& job_id, bool 
           j["type"] = "state";
           j["state"] = StateName(e.state().state());
           j["reason"] = e.state().reason();
+        } else if (e.has_history()) {
+          j["type"] = "history";
+          j["columns"] = e.history().columns_size();
+          j["rows"] = e.history().columns_size() > 0
+                          ? e.history().values_size() / e.history().columns_size()
+                          : 0;
         } else if (e.has_result()) {
           j["type"] = "result";
           j["result"] = ResultJson(e.result());
@@ -168,6 +230,11 @@ struct SubmitOptions {
 struct JobOptions {
   std::string job_id;
   bool json = false;
+};
+
+struct FetchOptions {
+  std::string job_id;
+  std::string out_dir;
 };
 
 struct HistoryOptions {
@@ -278,18 +345,34 @@ void RegisterJobCommands(CLI::App& app, const GlobalOptions& global) {
     request.set_job_id(ro->job_id);
     const v1::Result r = call.Unary(&v1::Wheelwear::Stub::GetResult, request);
     if (ro->json) {
-      // summary.json needs the case: the job's spec with its defaults resolved.
-      v1::GetJobRequest job_request;
-      job_request.set_job_id(ro->job_id);
-      const v1::Job job = call.Unary(&v1::Wheelwear::Stub::GetJob, job_request);
-      simulation::Case c;
-      if (auto error = jobspec::ToCase(job.spec(), ServerProfiles(call), &c)) {
-        throw CommandError{kExitUnreachable, "job " + ro->job_id + ": " + *error};
-      }
-      std::cout << SummaryJson(r, c, job.spec()).dump(2) << "\n";
+      const v1::Job job = GetJob(call, ro->job_id);
+      std::cout << SummaryJson(r, JobCase(call, job), job.spec()).dump(2) << "\n";
     } else {
       PrintResult(r);
     }
+  });
+
+  auto fo = std::make_shared<FetchOptions>();
+  auto* fetch = app.add_subcommand(
+      "fetch", "Write an ended job's outputs to a folder, as `wheelwear run` writes them");
+  fetch->add_option("job", fo->job_id, "job id")->required();
+  fetch->add_option("--out", fo->out_dir, "output folder")->required();
+  fetch->footer(
+      "Writes summary.json (the result), history.csv (the time history), lateral.svg and, for\n"
+      "wear runs, every stored profile (profiles/LF_0000.txt, ...), profiles.svg and\n"
+      "consecutive.svg: the files of `wheelwear run` for the same case.\n"
+      "Example:\n  wheelwear fetch j-0123456789ab --out out/j-0123456789ab");
+  fetch->callback([&global, fo]() {
+    const Call call = Connect(global);
+    const v1::Job job = GetJob(call, fo->job_id);
+    v1::GetResultRequest request;
+    request.set_job_id(fo->job_id);
+    const v1::Result stored = call.Unary(&v1::Wheelwear::Stub::GetResult, request);
+    const simulation::CaseResult r = StoredRun(call, job, stored);
+    WriteRunOutputs(r, stored, JobCase(call, job), job.spec(), fo->out_dir);
+    std::printf("%s: %s; %zu history rows, %zu profiles; outputs in %s\n", fo->job_id.c_str(),
+                StateName(job.state()).c_str(), r.history.rows(), r.snapshots.size(),
+                fo->out_dir.c_str());
   });
 
   auto co = std::make_shared<JobOptions>();

@@ -20,9 +20,11 @@ std::string Got(const std::string& field, const std::string& reason, double valu
 // A value that proto3 leaves at 0 when unset takes its default.
 double Or(double value, double fallback) { return value != 0 ? value : fallback; }
 
-std::optional<std::string> Resolve(const wheelwear::v1::ProfileRef& ref, profile::ProfileKind kind,
-                                   const std::string& field, const ProfileLookup& lookup,
-                                   profile::Profile* out) {
+}  // namespace
+
+std::optional<std::string> ResolveProfile(const wheelwear::v1::ProfileRef& ref,
+                                          profile::ProfileKind kind, const std::string& field,
+                                          const ProfileLookup& lookup, profile::Profile* out) {
   if (ref.has_inline_()) {
     profile::Profile q = ProfileFromProto(ref.inline_(), kind);
     if (q.name.empty()) q.name = field;
@@ -42,7 +44,35 @@ std::optional<std::string> Resolve(const wheelwear::v1::ProfileRef& ref, profile
   return std::nullopt;
 }
 
-}  // namespace
+std::optional<std::string> ToTrackSetup(const wheelwear::v1::TrackGeometry& g,
+                                        geometry::TrackSetup* track) {
+  geometry::TrackSetup t = *track;
+  if (g.has_rail_cant_rad()) t.rail_cant_rad = g.rail_cant_rad();
+  t.rail_gauge_m = Or(g.rail_gauge_m(), t.rail_gauge_m);
+  t.flange_back_distance_m = Or(g.wheelset_gauge_m(), t.flange_back_distance_m);
+  t.gauge_depth_m = Or(g.gauge_depth_m(), t.gauge_depth_m);
+  const double r0 = Or(g.nominal_rolling_radius_m(), t.left_nominal_radius_m);
+  t.left_nominal_radius_m = t.right_nominal_radius_m = r0;
+  if (!(std::abs(t.rail_cant_rad) < 0.2)) {
+    return Got("track_geometry.rail_cant_rad", "must be within +/-0.2 rad", t.rail_cant_rad);
+  }
+  if (!(t.rail_gauge_m > 0.5 && t.rail_gauge_m < 2.0)) {
+    return Got("track_geometry.rail_gauge_m", "must be in (0.5, 2) m", t.rail_gauge_m);
+  }
+  if (!(t.flange_back_distance_m > 0.4 && t.flange_back_distance_m < t.rail_gauge_m)) {
+    return Got("track_geometry.wheelset_gauge_m", "must be positive and below the rail gauge",
+               t.flange_back_distance_m);
+  }
+  if (!(r0 > 0.2 && r0 < 1.0)) {
+    return Got("track_geometry.nominal_rolling_radius_m", "must be in (0.2, 1) m", r0);
+  }
+  if (!(t.gauge_depth_m >= 0 && t.gauge_depth_m < 0.05)) {
+    return Got("track_geometry.gauge_depth_m", "must be in [0, 0.05) m", t.gauge_depth_m);
+  }
+
+  *track = t;
+  return std::nullopt;
+}
 
 ProfileLookup BuiltinProfiles() {
   return
@@ -124,37 +154,14 @@ std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const Prof
                c.alignment.min_wavelength_m);
   }
 
-  const auto& g = spec.track_geometry();
-  if (g.has_rail_cant_rad()) c.track.rail_cant_rad = g.rail_cant_rad();
-  c.track.rail_gauge_m = Or(g.rail_gauge_m(), c.track.rail_gauge_m);
-  c.track.flange_back_distance_m = Or(g.wheelset_gauge_m(), c.track.flange_back_distance_m);
-  c.track.gauge_depth_m = Or(g.gauge_depth_m(), c.track.gauge_depth_m);
-  const double r0 = Or(g.nominal_rolling_radius_m(), c.track.left_nominal_radius_m);
-  c.track.left_nominal_radius_m = c.track.right_nominal_radius_m = r0;
-  if (!(std::abs(c.track.rail_cant_rad) < 0.2)) {
-    return Got("track_geometry.rail_cant_rad", "must be within +/-0.2 rad", c.track.rail_cant_rad);
-  }
-  if (!(c.track.rail_gauge_m > 0.5 && c.track.rail_gauge_m < 2.0)) {
-    return Got("track_geometry.rail_gauge_m", "must be in (0.5, 2) m", c.track.rail_gauge_m);
-  }
-  if (!(c.track.flange_back_distance_m > 0.4 &&
-        c.track.flange_back_distance_m < c.track.rail_gauge_m)) {
-    return Got("track_geometry.wheelset_gauge_m", "must be positive and below the rail gauge",
-               c.track.flange_back_distance_m);
-  }
-  if (!(r0 > 0.2 && r0 < 1.0)) {
-    return Got("track_geometry.nominal_rolling_radius_m", "must be in (0.2, 1) m", r0);
-  }
-  if (!(c.track.gauge_depth_m >= 0 && c.track.gauge_depth_m < 0.05)) {
-    return Got("track_geometry.gauge_depth_m", "must be in [0, 0.05) m", c.track.gauge_depth_m);
-  }
+  if (auto e = ToTrackSetup(spec.track_geometry(), &c.track)) return e;
 
-  if (auto e = Resolve(spec.wheel_profile(), profile::ProfileKind::kWheel, "wheel_profile", lookup,
-                       &c.wheel)) {
+  if (auto e = ResolveProfile(spec.wheel_profile(), profile::ProfileKind::kWheel, "wheel_profile",
+                              lookup, &c.wheel)) {
     return e;
   }
-  if (auto e = Resolve(spec.rail_profile(), profile::ProfileKind::kRail, "rail_profile", lookup,
-                       &c.rail)) {
+  if (auto e = ResolveProfile(spec.rail_profile(), profile::ProfileKind::kRail, "rail_profile",
+                              lookup, &c.rail)) {
     return e;
   }
   c.dynamics_only = spec.dynamics_only();

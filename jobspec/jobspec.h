@@ -22,6 +22,17 @@ ProfileLookup BuiltinProfiles();
 // .proto, e.g. speed_m_per_s, or their lowerCamelCase). Unknown fields are errors.
 std::optional<std::string> ParseCaseJson(const std::string& json, wheelwear::v1::JobSpec* spec);
 
+// A profile reference (a name the lookup knows, or inline points, validated) as a profile of
+// `kind`; errors name `field`.
+std::optional<std::string> ResolveProfile(const wheelwear::v1::ProfileRef& ref,
+                                          profile::ProfileKind kind, const std::string& field,
+                                          const ProfileLookup& lookup, profile::Profile* out);
+
+// The track of `g` over the defaults in `track` (unset fields keep them), validated; errors
+// name "track_geometry.<field>".
+std::optional<std::string> ToTrackSetup(const wheelwear::v1::TrackGeometry& g,
+                                        geometry::TrackSetup* track);
+
 // Validates and converts. Empty on success; else "field.path: reason (got value)".
 std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const ProfileLookup& lookup,
                                   simulation::Case* out);

@@ -1,6 +1,9 @@
 #include "server/contact_rpc.h"
 
+#include <cmath>
+
 #include "sim/contact/evaluate.h"
+#include "sim/geometry/wheelset_geometry.h"
 
 namespace wheelwear::server {
 
@@ -52,6 +55,84 @@ grpc::Status EvaluateContact(const wheelwear::v1::EvaluateContactRequest& reques
     auto* strip = response->add_strips();
     strip->set_y_m(field.strip_y_m[j]);
     strip->set_work_n(field.k_hat * field.strip_work_n[j]);
+  }
+  return grpc::Status::OK;
+}
+
+namespace {
+
+void ToProto(const geometry::SideContact& s, v1::ContactPoint* p) {
+  p->set_rolling_radius_m(s.main.rolling_radius_m);
+  p->set_contact_angle_rad(s.main.contact_angle_rad);
+  p->set_wheel_y_m(s.main.wheel_y_m);
+  p->set_rail_y_m(s.main.rail_y_m);
+  p->set_wheel_transverse_radius_m(s.main.wheel_transverse_radius_m);
+  p->set_rail_transverse_radius_m(s.main.rail_transverse_radius_m);
+  p->set_tape_line_distance_m(s.main.tape_line_distance_m);
+  p->set_flange_contact(s.main.flange_contact);
+  p->set_two_point(s.two_point);
+}
+
+}  // namespace
+
+grpc::Status ComputeContactGeometry(const v1::ComputeContactGeometryRequest& request,
+                                    const jobspec::ProfileLookup& lookup,
+                                    v1::ComputeContactGeometryResponse* response) {
+  auto invalid = [](const std::string& m) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, m);
+  };
+  geometry::TrackSetup track;
+  if (auto e = jobspec::ToTrackSetup(request.track(), &track)) return invalid(*e);
+  geometry::GeometryOptions options;
+  options.max_shift_m = request.max_shift_m() != 0 ? request.max_shift_m() : 0.015;
+  options.shift_step_m = request.shift_step_m() != 0 ? request.shift_step_m() : 1e-4;
+  if (!(options.max_shift_m > 0 && options.max_shift_m <= 0.05)) {
+    return invalid("max_shift_m: must be in (0, 0.05] m");
+  }
+  if (!(options.shift_step_m >= 1e-6 && options.shift_step_m <= options.max_shift_m) ||
+      options.max_shift_m / options.shift_step_m > 20000) {
+    return invalid("shift_step_m: must be in [1e-6 m, max_shift_m], at most 20000 shifts a side");
+  }
+  using profile::ProfileKind;
+  profile::Profile p[4];
+  const v1::ProfileRef* refs[4] = {&request.left_wheel(), &request.right_wheel(),
+                                   &request.left_rail(), &request.right_rail()};
+  const char* fields[4] = {"left_wheel", "right_wheel", "left_rail", "right_rail"};
+  for (int i = 0; i < 4; ++i) {
+    // An unset right profile is the left one.
+    const int from = i % 2 == 1 && refs[i]->ref_case() == v1::ProfileRef::REF_NOT_SET ? i - 1 : i;
+    if (auto e =
+            jobspec::ResolveProfile(*refs[from], i < 2 ? ProfileKind::kWheel : ProfileKind::kRail,
+                                    fields[from], lookup, &p[i])) {
+      return invalid(*e);
+    }
+  }
+  const geometry::WheelsetGeometry g(p[0], p[1], p[2], p[3], track, options);
+  const geometry::ContactTable table = g.CalcTable();
+  std::vector<double> ys, dr;
+  for (const auto& r : table.rows()) {
+    v1::ContactGeometryRow* row = response->add_rows();
+    row->set_y_w_m(r.y_w_m);
+    row->set_roll_rad(r.roll_rad);
+    row->set_vertical_m(r.vertical_m);
+    row->set_delta_r_m(r.delta_r_m);
+    ToProto(r.left, row->mutable_left());
+    ToProto(r.right, row->mutable_right());
+    ys.push_back(r.y_w_m);
+    dr.push_back(r.delta_r_m);
+  }
+  // NaN in proto means "none": the table never reaches the flange.
+  response->set_flange_contact_onset_left_m(
+      table.flange_contact_onset_left_m().value_or(std::nan("")));
+  response->set_flange_contact_onset_right_m(
+      table.flange_contact_onset_right_m().value_or(std::nan("")));
+  const auto amplitudes = geometry::ConicityAmplitudes(options.max_shift_m);
+  const auto conicity = geometry::EquivalentConicity(ys, dr, amplitudes);
+  for (size_t i = 0; i < amplitudes.size(); ++i) {
+    if (!std::isfinite(conicity[i])) continue;
+    auto* c = response->add_equivalent_conicity();
+    c->set_amplitude_m(amplitudes[i]);
+    c->set_conicity(conicity[i]);
   }
   return grpc::Status::OK;
 }

@@ -277,7 +277,9 @@ std::uint64_t JobManager::StoredRunEvents(const std::string& id) {
   while (true) {
     std::vector<v1::JobEvent> page;
     if (!storage::EventLog(db_).ReadAfter(id, after, 1000, &page).ok() || page.empty()) break;
-    for (const auto& e : page) count += e.has_progress() || e.has_snapshot() ? 1u : 0u;
+    for (const auto& e : page) {
+      count += e.has_progress() || e.has_snapshot() || e.has_history() ? 1u : 0u;
+    }
     after = page.back().seq();
   }
   return count;
@@ -489,6 +491,24 @@ grpc::Status JobManager::History(const v1::GetWearHistoryRequest& request,
   history->set_job_id(request.job_id());
   history->set_wheel(request.wheel());
   for (auto& s : snapshots) *history->add_snapshots() = std::move(s);
+  return grpc::Status::OK;
+}
+
+grpc::Status JobManager::TimeHistory(const std::string& job_id,
+                                     std::vector<v1::HistoryChunk>* chunks) {
+  std::lock_guard lock(mu_);
+  v1::Job job;
+  if (storage::Status s = storage::JobStore(db_).Get(job_id, &job); !s.ok()) return ToGrpc(s);
+  std::vector<v1::JobEvent> events;
+  if (storage::Status s = storage::EventLog(db_).ReadOfType(job_id, "history", &events); !s.ok()) {
+    return ToGrpc(s);
+  }
+  if (events.empty()) {
+    return {grpc::StatusCode::FAILED_PRECONDITION,
+            "job " + job_id + " has no time history (it is " + storage::JobStateName(job.state()) +
+                "; the history comes at the end of the run)"};
+  }
+  for (auto& e : events) chunks->push_back(std::move(*e.mutable_history()));
   return grpc::Status::OK;
 }
 

@@ -57,6 +57,9 @@ class JobManager {
   grpc::Status Cancel(const std::string& job_id, v1::Job* job);
   grpc::Status Result(const std::string& job_id, v1::Result* result);
   grpc::Status History(const v1::GetWearHistoryRequest& request, v1::WearHistory* history);
+  // The decimated time history of a run, in the chunks it came in (FAILED_PRECONDITION before
+  // the run has ended).
+  grpc::Status TimeHistory(const std::string& job_id, std::vector<v1::HistoryChunk>* chunks);
   // Events after `after_seq`, waiting up to `wait` for some; `ended` when the job has ended and
   // every event of it has been returned.
   grpc::Status Events(const std::string& job_id, std::uint64_t after_seq,
@@ -83,6 +86,9 @@ class JobManager {
   grpc::Status ReportWork(const std::string& token, const v1::ReportWorkRequest& request,
                           v1::ReportWorkResponse* response);
 
+  // Profiles by name: built-ins, then stored ones. Call without mu_ held.
+  jobspec::ProfileLookup Profiles();
+
   // Stops taking jobs, asks running ones to stop, waits for the workers.
   void Shutdown();
 
@@ -104,7 +110,7 @@ class JobManager {
   void Ingest(const std::string& job_id, const v1::JobEvent& event);
   // The same, inside the caller's transaction.
   void IngestLocked(const std::string& job_id, const v1::JobEvent& event);
-  // How many progress and snapshot events of a job are stored: what a replay skips.
+  // How many progress, snapshot and history events of a job are stored: what a replay skips.
   std::uint64_t StoredRunEvents(const std::string& job_id);
   // Moves a job to `state` with `reason` (a state event, ingested). Called with mu_ held.
   void ChangeState(const std::string& job_id, v1::JobState state, const std::string& reason);
@@ -115,8 +121,7 @@ class JobManager {
   bool Terminal(v1::JobState state) const;
   // The daemon's own limits on a spec (beyond its validity): INVALID_ARGUMENT naming the field.
   grpc::Status CheckLimits(const v1::JobSpec& spec, const std::string& field) const;
-  // Profile lookup for jobspec::ToCase; call without mu_ held.
-  jobspec::ProfileLookup Profiles();
+
   // The queued or running job naming profile `name`, if any. Called with mu_ held.
   std::optional<std::string> JobUsingProfile(const std::string& name);
 

@@ -1,5 +1,6 @@
 #include "server/job_runner.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "jobspec/jobspec.h"
@@ -46,6 +47,17 @@ JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& sink) {
 
   JobRunOutcome out;
   out.cancelled = stopped_by_sink || r.reason == "cancelled";
+  // The decimated time history, in chunks small enough for one message each.
+  const size_t columns = r.history.columns.size();
+  for (size_t row = 0; !out.cancelled && columns > 0 && row < r.history.rows();
+       row += kHistoryChunkRows) {
+    v1::JobEvent e;
+    auto* chunk = e.mutable_history();
+    for (const auto& name : r.history.columns) chunk->add_columns(name);
+    const size_t end = std::min(r.history.rows(), row + kHistoryChunkRows);
+    for (size_t i = row * columns; i < end * columns; ++i) chunk->add_values(r.history.values[i]);
+    sink(std::move(e));
+  }
   if (!out.cancelled) {
     v1::JobEvent e;
     *e.mutable_result() = jobspec::ToResult(r, !c.dynamics_only);

@@ -1,7 +1,7 @@
 // One job's simulation as the API's events: progress (every 0.5 s of simulated time), each
-// profile snapshot, then the result and the final state. Shared by the daemon's local workers and
-// by `wheelweard worker` (the Slurm executor), so a job yields the same events and the same result
-// whichever executor ran it.
+// profile snapshot, the decimated time history in chunks, then the result and the final state.
+// Shared by the daemon's local workers and by `wheelweard worker` (the Slurm executor), so a job
+// yields the same events and the same result whichever executor ran it.
 #pragma once
 
 #include <functional>
@@ -12,8 +12,11 @@
 
 namespace wheelwear::server {
 
-// Receives progress and snapshot events as the run makes them; returning false stops the run
-// (it then ends as cancelled).
+// Rows of the time history per history event (500 rows of 40 columns: 160 kB).
+inline constexpr size_t kHistoryChunkRows = 500;
+
+// Receives progress, snapshot and history events as the run makes them; returning false stops the
+// run (it then ends as cancelled).
 using JobEventSink = std::function<bool(wheelwear::v1::JobEvent event)>;
 
 struct JobRunOutcome {

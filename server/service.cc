@@ -40,6 +40,13 @@ grpc::Status WheelwearService::GetStatus(grpc::ServerContext* context,
   return jobs_->Status(response);
 }
 
+grpc::Status WheelwearService::ComputeContactGeometry(
+    grpc::ServerContext* context, const v1::ComputeContactGeometryRequest* request,
+    v1::ComputeContactGeometryResponse* response) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
+  return server::ComputeContactGeometry(*request, jobs_->Profiles(), response);
+}
+
 grpc::Status WheelwearService::EvaluateContact(grpc::ServerContext* context,
                                                const wheelwear::v1::EvaluateContactRequest* request,
                                                wheelwear::v1::EvaluateContactResponse* response) {
@@ -126,6 +133,19 @@ grpc::Status WheelwearService::GetWearHistory(grpc::ServerContext* context,
   if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
   return jobs_->History(*request, response);
+}
+
+grpc::Status WheelwearService::GetTimeHistory(grpc::ServerContext* context,
+                                              const v1::GetTimeHistoryRequest* request,
+                                              grpc::ServerWriter<v1::HistoryChunk>* writer) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
+  if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
+  std::vector<v1::HistoryChunk> chunks;
+  if (grpc::Status s = jobs_->TimeHistory(request->job_id(), &chunks); !s.ok()) return s;
+  for (const auto& c : chunks) {
+    if (!writer->Write(c)) return {grpc::StatusCode::CANCELLED, "the reader went away"};
+  }
+  return grpc::Status::OK;
 }
 
 grpc::Status WheelwearService::DeleteJob(grpc::ServerContext* context,

@@ -28,6 +28,9 @@ class WheelwearService final : public wheelwear::v1::Wheelwear::Service {
 
   grpc::Status GetStatus(grpc::ServerContext* context, const v1::GetStatusRequest* request,
                          v1::ServerStatus* response) override;
+  grpc::Status ComputeContactGeometry(grpc::ServerContext* context,
+                                      const v1::ComputeContactGeometryRequest* request,
+                                      v1::ComputeContactGeometryResponse* response) override;
   grpc::Status EvaluateContact(grpc::ServerContext* context,
                                const wheelwear::v1::EvaluateContactRequest* request,
                                wheelwear::v1::EvaluateContactResponse* response) override;
@@ -47,6 +50,9 @@ class WheelwearService final : public wheelwear::v1::Wheelwear::Service {
   grpc::Status GetWearHistory(grpc::ServerContext* context,
                               const v1::GetWearHistoryRequest* request,
                               v1::WearHistory* response) override;
+  grpc::Status GetTimeHistory(grpc::ServerContext* context,
+                              const v1::GetTimeHistoryRequest* request,
+                              grpc::ServerWriter<v1::HistoryChunk>* writer) override;
   grpc::Status DeleteJob(grpc::ServerContext* context, const v1::DeleteJobRequest* request,
                          v1::DeleteJobResponse* response) override;
   grpc::Status UploadProfile(grpc::ServerContext* context, const v1::UploadProfileRequest* request,

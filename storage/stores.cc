@@ -361,6 +361,21 @@ Status EventLog::ReadAfter(const std::string& job_id, std::uint64_t after, int l
   return rc == SQLITE_DONE ? Status::Ok() : SqliteStatus(db_->handle(), rc, "reading events");
 }
 
+Status EventLog::ReadOfType(const std::string& job_id, const std::string& type,
+                            std::vector<JobEvent>* out) {
+  Statement st(db_->handle(),
+               "SELECT event FROM job_events WHERE job_id = ? AND type = ? ORDER BY seq");
+  st.Bind(1, job_id).Bind(2, type);
+  int rc;
+  while ((rc = st.Step()) == SQLITE_ROW) {
+    JobEvent e;
+    if (!e.ParseFromString(st.Blob(0))) return Corrupt("event of " + job_id);
+    out->push_back(std::move(e));
+  }
+  return rc == SQLITE_DONE ? Status::Ok()
+                           : SqliteStatus(db_->handle(), rc, "reading events of " + job_id);
+}
+
 Status EventLog::LastSeq(const std::string& job_id, std::uint64_t* seq) {
   Statement st(db_->handle(), "SELECT COALESCE(MAX(seq), 0) FROM job_events WHERE job_id = ?");
   st.Bind(1, job_id);

@@ -69,6 +69,9 @@ class EventLog {
   Status ReadAfter(const std::string& job_id, std::uint64_t after_seq, int limit,
                    std::vector<wheelwear::v1::JobEvent>* out);
   Status LastSeq(const std::string& job_id, std::uint64_t* seq);
+  // Every event of one type ("history", "snapshot", ...), in order.
+  Status ReadOfType(const std::string& job_id, const std::string& type,
+                    std::vector<wheelwear::v1::JobEvent>* out);
 
  private:
   Database* db_;

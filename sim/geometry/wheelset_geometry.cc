@@ -489,4 +489,14 @@ std::vector<double> EquivalentConicity(const std::vector<double>& y, const std::
   return out;
 }
 
+std::vector<double> ConicityAmplitudes(double max_shift_m) {
+  std::vector<double> a;
+  for (int i = 0;; ++i) {
+    const double x = 1e-3 + 5e-4 * i;
+    if (x > max_shift_m - 1e-3 + 1e-12) break;
+    a.push_back(x);
+  }
+  return a;
+}
+
 }  // namespace wheelwear::geometry

@@ -178,4 +178,8 @@ std::vector<double> EquivalentConicity(const std::vector<double>& y_m,
                                        const std::vector<double>& delta_r_m,
                                        const std::vector<double>& amplitudes_m);
 
+// The amplitudes a table of shifts up to +/-max_shift_m is reported at: 1 mm to max - 1 mm in
+// steps of 0.5 mm (the CLI's `geometry` and the ComputeContactGeometry RPC).
+std::vector<double> ConicityAmplitudes(double max_shift_m);
+
 }  // namespace wheelwear::geometry

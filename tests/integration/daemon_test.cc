@@ -134,17 +134,71 @@ TEST_F(DaemonTest, EvaluateContactRejectsBadInputNamingTheField) {
   }
 }
 
-TEST_F(DaemonTest, UnimplementedRpcsSayUnimplemented) {
-  auto channel = grpc::CreateChannel(daemon_->address(), grpc::InsecureChannelCredentials());
-  auto stub = wheelwear::v1::Wheelwear::NewStub(channel);
+// ComputeContactGeometry answers what `wheelwear geometry --format json` prints for the same
+// wheelset, and names the field of bad input.
+TEST_F(DaemonTest, ComputeContactGeometryAnswersAsTheCli) {
+  auto stub = wheelwear::v1::Wheelwear::NewStub(
+      grpc::CreateChannel(daemon_->address(), grpc::InsecureChannelCredentials()));
+  wheelwear::v1::ComputeContactGeometryRequest request;
+  request.mutable_left_wheel()->set_name("aar-1in20");
+  request.mutable_left_rail()->set_name("rail-132re");
+  wheelwear::v1::ComputeContactGeometryResponse response;
+  {
+    grpc::ClientContext context;
+    const grpc::Status s = stub->ComputeContactGeometry(&context, request, &response);
+    ASSERT_TRUE(s.ok()) << s.error_message();
+  }
+  const auto cli =
+      Cli({"geometry", "--wheel", "aar-1in20", "--rail", "rail-132re", "--format", "json"});
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  const auto j = nlohmann::json::parse(cli.out);
+  ASSERT_EQ(static_cast<size_t>(response.rows_size()), j.at("rows").size());
+  ASSERT_EQ(response.rows_size(), 301);  // +/-15 mm in steps of 0.1 mm, the defaults
+  for (int i = 0; i < response.rows_size(); i += 25) {
+    const auto& row = response.rows(i);
+    const auto& ref = j.at("rows").at(static_cast<size_t>(i));
+    EXPECT_DOUBLE_EQ(row.y_w_m(), ref.at("y_w_m").get<double>());
+    EXPECT_DOUBLE_EQ(row.roll_rad(), ref.at("roll_rad").get<double>());
+    EXPECT_DOUBLE_EQ(row.delta_r_m(), ref.at("delta_r_m").get<double>());
+    EXPECT_DOUBLE_EQ(row.left().contact_angle_rad(),
+                     ref.at("left").at("contact_angle_rad").get<double>());
+    EXPECT_EQ(row.right().flange_contact(), ref.at("right").at("flange_contact").get<bool>());
+  }
+  EXPECT_DOUBLE_EQ(response.flange_contact_onset_left_m(),
+                   j.at("flange_contact_onset_m").at("left").get<double>());
+  ASSERT_EQ(static_cast<size_t>(response.equivalent_conicity_size()),
+            j.at("equivalent_conicity").size());
+  EXPECT_DOUBLE_EQ(response.equivalent_conicity(0).conicity(),
+                   j.at("equivalent_conicity").at(0).at("conicity").get<double>());
+
+  const auto refused = [&](const wheelwear::v1::ComputeContactGeometryRequest& bad) {
+    grpc::ClientContext context;
+    wheelwear::v1::ComputeContactGeometryResponse ignored;
+    return stub->ComputeContactGeometry(&context, bad, &ignored);
+  };
+  auto wide = request;
+  wide.set_max_shift_m(0.2);
+  EXPECT_EQ(refused(wide).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(refused(wide).error_message(), HasSubstr("max_shift_m"));
+  auto unknown = request;
+  unknown.mutable_left_wheel()->set_name("no-such-wheel");
+  EXPECT_THAT(refused(unknown).error_message(), HasSubstr("left_wheel.name: no profile named"));
+  auto rail_as_wheel = request;
+  rail_as_wheel.mutable_right_wheel()->set_name("rail-132re");
+  EXPECT_THAT(refused(rail_as_wheel).error_message(), HasSubstr("right_wheel.name"));
+}
+
+TEST_F(DaemonTest, TimeHistoryOfAnUnknownJobIsNotFound) {
+  auto stub = wheelwear::v1::Wheelwear::NewStub(
+      grpc::CreateChannel(daemon_->address(), grpc::InsecureChannelCredentials()));
   grpc::ClientContext context;
   wheelwear::v1::GetTimeHistoryRequest request;
-  request.set_job_id("nope");
+  request.set_job_id("j-nope");
   auto reader = stub->GetTimeHistory(&context, request);
   wheelwear::v1::HistoryChunk chunk;
   while (reader->Read(&chunk)) {
   }
-  EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::UNIMPLEMENTED);
+  EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::NOT_FOUND);
 }
 
 TEST_F(DaemonTest, CreatesTheDatabaseWithItsSchemaVersion) {

@@ -208,6 +208,47 @@ TEST_F(JobsTest, EventsResumeBySeqAndSurviveARestart) {
   EXPECT_LE(history.snapshots().rbegin()->wear_volume_m3(), lf.volume_m3() * (1 + 1e-12));
 }
 
+// `fetch` writes exactly the files `wheelwear run` writes for the same case; the time history
+// streams in chunks with the columns of history.csv.
+TEST_F(JobsTest, FetchWritesTheFilesOfALocalRun) {
+  const auto submit = Cli({"submit", kQuickstart, "--watch", "--json"});
+  ASSERT_EQ(submit.exit_code, 0) << submit.err;
+  const std::string job_id =
+      nlohmann::json::parse(submit.out.substr(0, submit.out.find('\n'))).at("job_id");
+  EXPECT_THAT(submit.out, HasSubstr("\"type\":\"history\""));
+  TempDir out;
+  const auto fetched = Cli({"fetch", job_id, "--out", (out.path() / "fetched").string()});
+  ASSERT_EQ(fetched.exit_code, 0) << fetched.err;
+  const auto run = Cli({"run", kQuickstart, "--out", (out.path() / "run").string()});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  size_t files = 0;
+  for (const auto& f : std::filesystem::recursive_directory_iterator(out.path() / "run")) {
+    if (!f.is_regular_file()) continue;
+    const auto rel = std::filesystem::relative(f.path(), out.path() / "run");
+    EXPECT_EQ(Slurp(out.path() / "fetched" / rel), Slurp(f.path())) << rel;
+    ++files;
+  }
+  EXPECT_GT(files, 10u);  // summary, history, three plots and the profiles of four wheels
+
+  grpc::ClientContext context;
+  v1::GetTimeHistoryRequest request;
+  request.set_job_id(job_id);
+  auto reader = stub_->GetTimeHistory(&context, request);
+  v1::HistoryChunk chunk;
+  size_t rows = 0;
+  std::vector<std::string> columns;
+  while (reader->Read(&chunk)) {
+    columns.assign(chunk.columns().begin(), chunk.columns().end());
+    rows += static_cast<size_t>(chunk.values_size()) / columns.size();
+  }
+  ASSERT_TRUE(reader->Finish().ok());
+  const std::string csv = Slurp(out.path() / "run" / "history.csv");
+  std::string header;
+  for (const auto& c : columns) header += (header.empty() ? "" : ",") + c;
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), header);
+  EXPECT_EQ(rows + 1, static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')));
+}
+
 // Bad input is refused before anything is stored, naming the field and the reason.
 TEST_F(JobsTest, RejectsABadSpecNamingTheFieldAndStoresNothing) {
   v1::SubmitJobRequest request;
