@@ -1,5 +1,6 @@
 #include "client/cli.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -27,6 +28,13 @@ jobspec::ProfileLookup LocalProfiles(const std::filesystem::path& case_dir) {
     if (!r.profile) throw CommandError{kExitUsage, file.string() + ": " + r.error};
     return r.profile;
   };
+}
+
+std::string ProgressBar(double fraction, int width) {
+  const double f = std::clamp(fraction, 0.0, 1.0);
+  const int filled = static_cast<int>(f * width + 1e-9);
+  return "[" + std::string(static_cast<size_t>(filled), '#') +
+         std::string(static_cast<size_t>(width - filled), ' ') + "]";
 }
 
 }  // namespace wheelwear::client

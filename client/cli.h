@@ -45,6 +45,9 @@ std::string ReadFileOrThrow(const std::string& path);
 // the case file's folder).
 jobspec::ProfileLookup LocalProfiles(const std::filesystem::path& case_dir);
 
+// "[#########                     ]": a progress bar of `width` cells for a fraction in [0, 1].
+std::string ProgressBar(double fraction, int width = 30);
+
 void RegisterServerCommands(CLI::App& app, const GlobalOptions& global);
 void RegisterContactCommand(CLI::App& app);
 void RegisterGeometryCommands(CLI::App& app);

@@ -1,4 +1,6 @@
-// Commands about jobs on the daemon: submit, watch, show, jobs, cancel, result.
+// Commands about jobs on the daemon: submit, watch, show, jobs, cancel, result, fetch.
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -149,6 +151,14 @@ v1::JobState Watch(const GlobalOptions& global, const std::string& job_id, bool 
   std::uint64_t after = 0;
   v1::JobState final_state = v1::JOB_STATE_UNSPECIFIED;
   int snapshots = 0;
+  // On a terminal the progress is one line redrawn in place; elsewhere (a pipe, a file) plain
+  // lines without control characters.
+  const bool tty = isatty(STDOUT_FILENO) != 0;
+  bool bar_shown = false;
+  auto end_bar = [&] {
+    if (bar_shown) std::printf("\n");
+    bar_shown = false;
+  };
   for (int attempt = 0; attempt < 5; ++attempt) {
     grpc::ClientContext context;
     v1::WatchJobRequest request;
@@ -195,24 +205,35 @@ v1::JobState Watch(const GlobalOptions& global, const std::string& job_id, bool 
         std::cout << j.dump() << std::endl;
       } else if (e.has_progress()) {
         const auto& p = e.progress();
-        std::printf("%5.1f%%  t %.2f s  %.0f m  changes LF %u RF %u LR %u RR %u  eta %.0f s\n",
-                    100.0 * p.fraction(), p.simulated_time_s(), p.distance_m(),
-                    p.profile_changes().lf(), p.profile_changes().rf(), p.profile_changes().lr(),
-                    p.profile_changes().rr(), p.eta_s());
+        char line[200];
+        std::snprintf(line, sizeof line,
+                      "%5.1f%%  t %.2f s  %.0f m  changes LF %u RF %u LR %u RR %u  eta %.0f s",
+                      100.0 * p.fraction(), p.simulated_time_s(), p.distance_m(),
+                      p.profile_changes().lf(), p.profile_changes().rf(), p.profile_changes().lr(),
+                      p.profile_changes().rr(), p.eta_s());
+        if (tty) {
+          std::printf("\r%s %s\x1b[K", ProgressBar(p.fraction()).c_str(), line);
+          bar_shown = true;
+        } else {
+          std::printf("%s\n", line);
+        }
         std::fflush(stdout);
       } else if (e.has_snapshot()) {
         ++snapshots;
       } else if (e.has_state()) {
+        end_bar();
         std::printf("%s%s%s\n", StateName(e.state().state()).c_str(),
                     e.state().reason().empty() ? "" : ": ", e.state().reason().c_str());
         std::fflush(stdout);
       } else if (e.has_result()) {
+        end_bar();
         std::printf("%d profile snapshots stored\n", snapshots);
         PrintResult(e.result());
       }
       if (e.has_state()) final_state = e.state().state();
     }
     const grpc::Status status = reader->Finish();
+    end_bar();
     if (status.ok()) return final_state;
     if (status.error_code() != grpc::StatusCode::UNAVAILABLE) call.Fail(status);
   }

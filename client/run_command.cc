@@ -44,9 +44,8 @@ void RunCase(const RunOptions& o) {
   const bool tty = isatty(STDERR_FILENO) != 0;
   auto progress = [tty](double t, double fraction) {
     if (tty) {
-      const int filled = static_cast<int>(fraction * 30);
-      std::fprintf(stderr, "\r[%.*s%*s] %3.0f%%  t = %.2f s", filled,
-                   "##############################", 30 - filled, "", fraction * 100, t);
+      std::fprintf(stderr, "\r%s %3.0f%%  t = %.2f s", ProgressBar(fraction).c_str(),
+                   fraction * 100, t);
       std::fflush(stderr);
     }
     return true;

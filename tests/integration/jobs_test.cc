@@ -249,6 +249,28 @@ TEST_F(JobsTest, FetchWritesTheFilesOfALocalRun) {
   EXPECT_EQ(rows + 1, static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')));
 }
 
+// watch draws a progress bar redrawn in place on a terminal (a pseudo-terminal made by
+// script(1)), and prints plain lines without a control character into a pipe.
+TEST_F(JobsTest, WatchRedrawsABarOnATerminalAndPrintsPlainLinesElsewhere) {
+  const auto submit = Cli({"submit", kQuickstart, "--watch"});
+  ASSERT_EQ(submit.exit_code, 0) << submit.err;
+  const std::string job_id = submit.out.substr(0, submit.out.find('\n'));
+  const auto piped = Cli({"watch", job_id});
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_THAT(piped.out, HasSubstr("100.0%"));
+  for (char ch : piped.out) {
+    EXPECT_TRUE(ch == '\n' || (static_cast<unsigned char>(ch) >= 0x20 && ch != 0x7f))
+        << "control character " << static_cast<int>(ch);
+  }
+  const std::string command =
+      std::string(WHEELWEAR_BINARY) + " --server " + daemon_->address() + " watch " + job_id;
+  const auto tty = RunCommand({"/usr/bin/script", "-q", "-e", "-c", command, "/dev/null"},
+                              std::chrono::seconds(60));
+  ASSERT_EQ(tty.exit_code, 0) << tty.err;
+  EXPECT_THAT(tty.out, HasSubstr("\r[##############################] 100.0%"));
+  EXPECT_THAT(tty.out, HasSubstr("SUCCEEDED"));
+}
+
 // Bad input is refused before anything is stored, naming the field and the reason.
 TEST_F(JobsTest, RejectsABadSpecNamingTheFieldAndStoresNothing) {
   v1::SubmitJobRequest request;
