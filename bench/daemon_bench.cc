@@ -7,6 +7,7 @@
 #include <thread>
 
 #include <benchmark/benchmark.h>
+#include <google/protobuf/util/time_util.h>
 #include <grpcpp/grpcpp.h>
 
 #include "jobspec/jobspec.h"
@@ -92,5 +93,81 @@ void BM_SubmitJobWithWatchers(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SubmitJobWithWatchers)->Arg(0)->Arg(50)->Iterations(300)->UseRealTime();
+
+// Streaming's cost to a job (issue 8: under 5%): the run time of one 4 s case (RUNNING to its
+// end, from the job's own timestamps) with 0 to 50 watchers streaming it from the start, in
+// this process (so their own work shares the machine's cores), with every snapshot's points
+// (second argument 0) or without them (1, as `wheelwear watch` asks).
+void BM_JobRunTimeWithWatchers(benchmark::State& state) {
+  const int watchers = static_cast<int>(state.range(0));
+  const bool light = state.range(1) != 0;
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("wheelwear-bench-run-" + std::to_string(::getpid()));
+  std::vector<double> seconds;
+  for (auto _ : state) {
+    std::filesystem::remove_all(dir);
+    wheelwear::server::DaemonConfig config;
+    config.listen_address = "127.0.0.1:0";
+    config.data_dir = dir;
+    config.workers = 1;
+    wheelwear::server::Daemon daemon;
+    std::string error;
+    if (!daemon.Start(config, &error)) {
+      state.SkipWithError(error.c_str());
+      return;
+    }
+    auto stub = v1::Wheelwear::NewStub(grpc::CreateChannel(
+        "127.0.0.1:" + std::to_string(daemon.port()), grpc::InsecureChannelCredentials()));
+    v1::SubmitJobRequest request;
+    *request.mutable_spec() = Spec(4);
+    request.mutable_spec()->mutable_wear()->set_scale_factor(0.03);
+    v1::Job job;
+    {
+      grpc::ClientContext context;
+      stub->SubmitJob(&context, request, &job);
+    }
+    std::vector<std::thread> threads;
+    for (int w = 0; w < watchers; ++w) {
+      threads.emplace_back([&] {
+        grpc::ClientContext context;
+        v1::WatchJobRequest watch;
+        watch.set_job_id(job.job_id());
+        watch.set_omit_profile_points(light);
+        auto reader = stub->WatchJob(&context, watch);
+        v1::JobEvent e;
+        while (reader->Read(&e)) {
+        }
+        reader->Finish();
+      });
+    }
+    for (auto& t : threads) t.join();  // each ends with the job
+    while (true) {
+      grpc::ClientContext context;
+      v1::GetJobRequest get;
+      get.set_job_id(job.job_id());
+      stub->GetJob(&context, get, &job);
+      if (job.state() != v1::JOB_STATE_QUEUED && job.state() != v1::JOB_STATE_RUNNING) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    using google::protobuf::util::TimeUtil;
+    seconds.push_back(static_cast<double>(TimeUtil::TimestampToMilliseconds(job.finished_at()) -
+                                          TimeUtil::TimestampToMilliseconds(job.started_at())) /
+                      1000.0);
+    daemon.Shutdown();
+  }
+  std::filesystem::remove_all(dir);
+  std::sort(seconds.begin(), seconds.end());
+  state.counters["run_s_median"] = seconds[seconds.size() / 2];
+}
+BENCHMARK(BM_JobRunTimeWithWatchers)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({10, 0})
+    ->Args({50, 0})
+    ->Args({10, 1})
+    ->Args({50, 1})
+    ->Iterations(5)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
 
 }  // namespace

@@ -164,6 +164,7 @@ v1::JobState Watch(const GlobalOptions& global, const std::string& job_id, bool 
     v1::WatchJobRequest request;
     request.set_job_id(job_id);
     request.set_after_seq(after);
+    request.set_omit_profile_points(true);  // the CLI shows snapshots, not their points
     auto reader = call.stub->WatchJob(&context, request);
     v1::JobEvent e;
     while (reader->Read(&e)) {

@@ -267,7 +267,42 @@ void JobManager::Emit(const std::string& job_id, v1::JobEvent event) {
   *event.mutable_time() = google::protobuf::util::TimeUtil::MillisecondsToTimestamp(NowMs());
   if (storage::Status s = storage::EventLog(db_).Append(job_id, {event}); !s.ok()) {
     spdlog::error("job {}: {}", job_id, s.message());
+    storage::EventLog(db_).LastSeq(job_id, &last_seq_[job_id]);  // no gap for the next one
+    return;
   }
+  if (db_->in_transaction()) {
+    uncommitted_.emplace_back(job_id, std::move(event));
+  } else {
+    Remember(job_id, std::move(event));
+    event_cv_.notify_all();
+  }
+}
+
+void JobManager::Remember(const std::string& job_id, v1::JobEvent event) {
+  if (event.has_state() && Terminal(event.state().state())) {
+    recent_.erase(job_id);  // an ended job's events are read from storage
+    return;
+  }
+  Recent& r = recent_[job_id];
+  r.bytes += event.ByteSizeLong();
+  r.events.push_back(std::make_shared<const v1::JobEvent>(std::move(event)));
+  while (r.events.size() > kRecentEvents || (r.bytes > kRecentBytes && r.events.size() > 1)) {
+    r.bytes -= r.events.front()->ByteSizeLong();
+    r.events.pop_front();
+  }
+}
+
+void JobManager::Publish(bool committed) {
+  if (uncommitted_.empty()) return;
+  for (auto& [id, e] : uncommitted_) {
+    if (committed) {
+      Remember(id, std::move(e));
+    } else {
+      recent_.erase(id);
+      storage::EventLog(db_).LastSeq(id, &last_seq_[id]);
+    }
+  }
+  uncommitted_.clear();
   event_cv_.notify_all();
 }
 
@@ -287,10 +322,11 @@ std::uint64_t JobManager::StoredRunEvents(const std::string& id) {
 
 void JobManager::Ingest(const std::string& id, const v1::JobEvent& e) {
   // The event and what it carries commit together: a crash leaves both or neither.
-  db_->Transaction("taking in an event of " + id, [&] {
+  const storage::Status s = db_->Transaction("taking in an event of " + id, [&] {
     IngestLocked(id, e);
     return storage::Status::Ok();
   });
+  Publish(s.ok());
 }
 
 void JobManager::IngestLocked(const std::string& id, const v1::JobEvent& e) {
@@ -513,7 +549,7 @@ grpc::Status JobManager::TimeHistory(const std::string& job_id,
 }
 
 grpc::Status JobManager::Events(const std::string& job_id, std::uint64_t after,
-                                std::chrono::milliseconds wait, std::vector<v1::JobEvent>* events,
+                                std::chrono::milliseconds wait, std::vector<EventPtr>* events,
                                 bool* ended) {
   std::unique_lock lock(mu_);
   *ended = false;
@@ -527,12 +563,24 @@ grpc::Status JobManager::Events(const std::string& job_id, std::uint64_t after,
       }
       continue;
     }
-    v1::Job job;
-    if (storage::Status s = storage::JobStore(db_).Get(job_id, &job); !s.ok()) return ToGrpc(s);
-    if (storage::Status s = storage::EventLog(db_).ReadAfter(job_id, after, 500, events); !s.ok()) {
-      return ToGrpc(s);
+    // Recent events from memory when they reach back far enough, else from storage.
+    if (const auto r = recent_.find(job_id); r != recent_.end() && !r->second.events.empty() &&
+                                             r->second.events.front()->seq() <= after + 1) {
+      for (const auto& e : r->second.events) {
+        if (e->seq() > after && events->size() < 500) events->push_back(e);
+      }
+      if (!events->empty()) return grpc::Status::OK;
+    } else {
+      std::vector<v1::JobEvent> stored;
+      if (storage::Status s = storage::EventLog(db_).ReadAfter(job_id, after, 500, &stored);
+          !s.ok()) {
+        return ToGrpc(s);
+      }
+      for (auto& e : stored) events->push_back(std::make_shared<const v1::JobEvent>(std::move(e)));
     }
     if (!events->empty()) return grpc::Status::OK;
+    v1::Job job;
+    if (storage::Status s = storage::JobStore(db_).Get(job_id, &job); !s.ok()) return ToGrpc(s);
     if (Terminal(job.state())) {
       *ended = true;
       return grpc::Status::OK;
@@ -553,6 +601,7 @@ grpc::Status JobManager::Delete(const std::string& job_id) {
                                                        "; cancel it before deleting it"};
   }
   last_seq_.erase(job_id);
+  recent_.erase(job_id);
   return ToGrpc(storage::JobStore(db_).Delete(job_id));
 }
 
@@ -743,6 +792,7 @@ grpc::Status JobManager::SubmitSweep(const v1::SubmitSweepRequest& request, v1::
     }
     return st;
   });
+  Publish(created.ok());
   if (created.code() == storage::Status::Code::kAlreadyExists) {
     for (const auto& j : jobs) last_seq_.erase(j.job_id());
     return GetSweepLocked(existing, sweep);  // idempotent
@@ -874,6 +924,7 @@ grpc::Status JobManager::ReportWork(const std::string& token, const v1::ReportWo
     }
     return storage::ExecutorStore(db_).SetReportedSeq(id, std::max(last, record.reported_seq));
   });
+  Publish(s.ok());
   if (!s.ok()) return ToGrpc(s);
   response->set_cancel(cancel_requested_.count(id) != 0);
   return grpc::Status::OK;

@@ -62,9 +62,10 @@ class JobManager {
   grpc::Status TimeHistory(const std::string& job_id, std::vector<v1::HistoryChunk>* chunks);
   // Events after `after_seq`, waiting up to `wait` for some; `ended` when the job has ended and
   // every event of it has been returned.
+  // The events are shared, not copied: a watcher holds the lock only to take pointers.
+  using EventPtr = std::shared_ptr<const v1::JobEvent>;
   grpc::Status Events(const std::string& job_id, std::uint64_t after_seq,
-                      std::chrono::milliseconds wait, std::vector<v1::JobEvent>* events,
-                      bool* ended);
+                      std::chrono::milliseconds wait, std::vector<EventPtr>* events, bool* ended);
   // Removes an ended job with its events, snapshots and result (FAILED_PRECONDITION while it runs).
   grpc::Status Delete(const std::string& job_id);
 
@@ -105,6 +106,10 @@ class JobManager {
   void ReconcileWithSlurm();
   // Appends one event of a job (its seq assigned here) and wakes the watchers.
   void Emit(const std::string& job_id, v1::JobEvent event);
+  // After a transaction that emitted events: committed, they join the recent events; rolled
+  // back, they are dropped and their jobs' sequence numbers read again from storage.
+  void Publish(bool committed);
+  void Remember(const std::string& job_id, v1::JobEvent event);
   // Takes in one event of a running job, storing what it carries (progress, snapshot, result,
   // state), then emits it. Called with mu_ held.
   void Ingest(const std::string& job_id, const v1::JobEvent& event);
@@ -133,6 +138,18 @@ class JobManager {
   std::deque<std::string> queue_;
   std::set<std::string> cancel_requested_;
   std::map<std::string, std::uint64_t> last_seq_;
+  // The most recent events of each job that has not ended, for watchers to read without the
+  // database (at most kRecentEvents events and kRecentBytes per job); older ones come from
+  // storage. Events join only once committed: those of an open transaction wait in
+  // uncommitted_ until Publish.
+  static constexpr size_t kRecentEvents = 256;
+  static constexpr size_t kRecentBytes = 1 << 20;
+  struct Recent {
+    std::deque<EventPtr> events;
+    size_t bytes = 0;
+  };
+  std::map<std::string, Recent> recent_;
+  std::vector<std::pair<std::string, v1::JobEvent>> uncommitted_;
   // Interrupted local jobs to replay, with the number of their run's events already stored.
   std::map<std::string, std::uint64_t> replay_;
   int running_ = 0;

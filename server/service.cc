@@ -103,7 +103,7 @@ grpc::Status WheelwearService::WatchJob(grpc::ServerContext* context,
   if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
   std::uint64_t after = request->after_seq();
   while (!context->IsCancelled()) {
-    std::vector<v1::JobEvent> events;
+    std::vector<JobManager::EventPtr> events;
     bool ended = false;
     if (grpc::Status s = jobs_->Events(request->job_id(), after, std::chrono::milliseconds(500),
                                        &events, &ended);
@@ -111,8 +111,17 @@ grpc::Status WheelwearService::WatchJob(grpc::ServerContext* context,
       return s;
     }
     for (const auto& e : events) {
-      if (!writer->Write(e)) return {grpc::StatusCode::CANCELLED, "the watcher went away"};
-      after = e.seq();
+      bool written;
+      if (request->omit_profile_points() && e->has_snapshot()) {
+        v1::JobEvent light = *e;
+        light.mutable_snapshot()->clear_y_m();
+        light.mutable_snapshot()->clear_z_m();
+        written = writer->Write(light);
+      } else {
+        written = writer->Write(*e);
+      }
+      if (!written) return {grpc::StatusCode::CANCELLED, "the watcher went away"};
+      after = e->seq();
     }
     if (ended) return grpc::Status::OK;
   }

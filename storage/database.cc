@@ -113,6 +113,8 @@ Status Database::Transaction(const std::string& what, const std::function<Status
   return s;
 }
 
+bool Database::in_transaction() const { return sqlite3_get_autocommit(db_) == 0; }
+
 std::string Database::journal_mode() const {
   sqlite3_stmt* stmt = nullptr;
   std::string mode;

@@ -32,6 +32,8 @@ class Database {
   // `what` (e.g. "creating job j1") heads the message of a failure to begin or commit. Called
   // inside another transaction, `body` joins that one (so stores compose into one commit).
   Status Transaction(const std::string& what, const std::function<Status()>& body);
+  // True inside Transaction (or another open transaction).
+  bool in_transaction() const;
   // For the stores of storage/ only.
   sqlite3* handle() const { return db_; }
   const std::filesystem::path& path() const { return path_; }

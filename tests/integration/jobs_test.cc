@@ -271,6 +271,38 @@ TEST_F(JobsTest, WatchRedrawsABarOnATerminalAndPrintsPlainLinesElsewhere) {
   EXPECT_THAT(tty.out, HasSubstr("SUCCEEDED"));
 }
 
+// omit_profile_points: the same events, snapshots without their points.
+TEST_F(JobsTest, WatchCanOmitProfilePoints) {
+  v1::SubmitJobRequest request;
+  *request.mutable_spec() = QuickstartSpec();
+  v1::Job job;
+  {
+    grpc::ClientContext context;
+    ASSERT_TRUE(stub_->SubmitJob(&context, request, &job).ok());
+  }
+  const auto full = WatchAll(job.job_id());
+  grpc::ClientContext context;
+  v1::WatchJobRequest watch;
+  watch.set_job_id(job.job_id());
+  watch.set_omit_profile_points(true);
+  auto reader = stub_->WatchJob(&context, watch);
+  std::vector<v1::JobEvent> light;
+  for (v1::JobEvent e; reader->Read(&e);) light.push_back(e);
+  ASSERT_TRUE(reader->Finish().ok());
+  ASSERT_EQ(light.size(), full.size());
+  int snapshots = 0;
+  for (size_t i = 0; i < full.size(); ++i) {
+    EXPECT_EQ(light[i].seq(), full[i].seq());
+    if (!full[i].has_snapshot()) continue;
+    ++snapshots;
+    EXPECT_GT(full[i].snapshot().y_m_size(), 10);
+    EXPECT_EQ(light[i].snapshot().y_m_size(), 0);
+    EXPECT_EQ(light[i].snapshot().sequence(), full[i].snapshot().sequence());
+    EXPECT_EQ(light[i].snapshot().wear_volume_m3(), full[i].snapshot().wear_volume_m3());
+  }
+  EXPECT_GT(snapshots, 4);
+}
+
 // Bad input is refused before anything is stored, naming the field and the reason.
 TEST_F(JobsTest, RejectsABadSpecNamingTheFieldAndStoresNothing) {
   v1::SubmitJobRequest request;
