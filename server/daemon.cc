@@ -59,6 +59,7 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
   job_options.max_simulated_time_s = config.max_simulated_time_s;
   job_options.max_message_bytes = config.max_message_bytes;
   job_options.slurm = config.slurm;
+  job_options.slurm_max_attempts = config.slurm_max_attempts;
   if (job_options.slurm.work_dir.empty()) job_options.slurm.work_dir = config.data_dir / "slurm";
   if (job_options.slurm.worker_binary.empty()) {
     std::error_code ec;

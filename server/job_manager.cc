@@ -890,6 +890,7 @@ grpc::Status JobManager::StartWork(const std::string& token, const v1::StartWork
     *ref->mutable_inline_() = stored;
   }
   response->set_run(true);
+  response->set_skip_events(StoredRunEvents(id));
   *response->mutable_job() = job;
   return grpc::Status::OK;
 }
@@ -940,6 +941,7 @@ void JobManager::Dispatch() {
       if (stopping_) return;
       take.assign(queue_.begin(), queue_.end());
       queue_.clear();
+      for (const auto& [id, attempt] : retry_) take.push_back(id);
     }
     if (!take.empty()) SubmitToSlurm(std::move(take));
     ReconcileWithSlurm();
@@ -951,11 +953,19 @@ void JobManager::SubmitToSlurm(std::vector<std::string> ids) {
   {
     std::lock_guard lock(mu_);
     for (const auto& id : ids) {
+      // A first hand-over, or another attempt after a worker died (the job may be RUNNING).
+      const auto retry = retry_.find(id);
+      const int attempt = retry != retry_.end() ? retry->second : 1;
+      if (retry != retry_.end()) retry_.erase(retry);
       v1::Job job;
-      if (!storage::JobStore(db_).Get(id, &job).ok() || job.state() != v1::JOB_STATE_QUEUED)
+      if (!storage::JobStore(db_).Get(id, &job).ok() || Terminal(job.state()) ||
+          (attempt == 1 && job.state() != v1::JOB_STATE_QUEUED)) {
         continue;
+      }
+      // A new token: the worker of an earlier attempt, should it still run, is refused.
       SlurmTask t{id, NewToken()};
-      if (storage::Status s = storage::ExecutorStore(db_).Put(id, "slurm", t.token, NowMs());
+      if (storage::Status s =
+              storage::ExecutorStore(db_).Put(id, "slurm", t.token, NowMs(), attempt);
           !s.ok()) {
         ChangeState(id, v1::JOB_STATE_FAILED, s.message());
         continue;
@@ -1032,9 +1042,19 @@ void JobManager::ReconcileWithSlurm() {
     }
     const auto first = ended_in_slurm_.emplace(id, now).first->second;
     if (now - first < kGrace) continue;
+    ended_in_slurm_.erase(id);
     if (it != known.end() && it->second.state == "CANCELLED") {
       ChangeState(id, v1::JOB_STATE_CANCELLED,
                   "cancelled in Slurm (job " + record.external_id + ")");
+    } else if (record.attempt < options_.slurm_max_attempts) {
+      // Run it again: the new worker replays the run, skipping the events already stored.
+      handed_.erase(id);
+      retry_[id] = record.attempt + 1;
+      ChangeState(id, job.state(),
+                  "the worker stopped before the job ended: " + what +
+                      "; running it again (attempt " + std::to_string(record.attempt + 1) + " of " +
+                      std::to_string(options_.slurm_max_attempts) + ")");
+      work_cv_.notify_all();
     } else {
       ChangeState(id, v1::JOB_STATE_FAILED, "the worker stopped before the job ended: " + what);
     }

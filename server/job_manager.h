@@ -38,6 +38,9 @@ struct JobManagerOptions {
   std::string executor = "local";
   SlurmOptions slurm;
   std::chrono::milliseconds slurm_poll_interval{1000};
+  // Runs of a job on Slurm at most: a worker that dies (node failure, killed, time limit) is
+  // run again until then, else its job fails with the reason.
+  int slurm_max_attempts = 1;
 };
 
 class JobManager {
@@ -159,6 +162,7 @@ class JobManager {
   // while not ended here (its worker died before reporting the end).
   std::unique_ptr<Slurm> slurm_;
   std::set<std::string> handed_;
+  std::map<std::string, int> retry_;  // jobs to hand over again, with their next attempt
   std::map<std::string, std::chrono::steady_clock::time_point> ended_in_slurm_;
   // Throughput: jobs ended in the last 10 minutes, with their simulated time.
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();

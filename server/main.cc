@@ -50,6 +50,11 @@ int main(int argc, char** argv) {
   std::string extra_sbatch;
   app.add_option("--slurm-sbatch-args", extra_sbatch,
                  "more sbatch options, separated by spaces (e.g. \"--qos=low --mem=2G\")");
+  app.add_option("--slurm-max-attempts", config.slurm_max_attempts,
+                 "runs of a job at most when its worker dies (node failure, killed, time limit); "
+                 "1: fail it with the reason")
+      ->check(CLI::Range(1, 10))
+      ->capture_default_str();
   app.add_option("--slurm-worker-server", config.slurm.server_address,
                  "host:port the workers reach the daemon at; default: the listening address");
   app.add_option("--slurm-worker-binary", config.slurm.worker_binary,

@@ -16,7 +16,7 @@ namespace wheelwear::storage {
 class Database {
  public:
   // The schema version this build writes; migrations bring any earlier file up to it.
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
   static constexpr const char* kFileName = "wheelwear.db";
 
   // Opens `path`, creating it when missing, and migrates it to kSchemaVersion. A file written by

@@ -103,7 +103,12 @@ CREATE TABLE executor_jobs (
 CREATE INDEX executor_jobs_by_external ON executor_jobs (external_id);
 )sql";
 
-constexpr std::array<std::string_view, 2> kMigrations = {kV1, kV2};
+// Version 3: the attempt a Slurm job is at (a worker that died may be run again).
+constexpr std::string_view kV3 = R"sql(
+ALTER TABLE executor_jobs ADD COLUMN attempt INTEGER NOT NULL DEFAULT 1;
+)sql";
+
+constexpr std::array<std::string_view, 3> kMigrations = {kV1, kV2, kV3};
 
 }  // namespace
 

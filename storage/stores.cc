@@ -523,11 +523,12 @@ Status SweepStore::Get(const std::string& sweep_id, wheelwear::v1::SubmitSweepRe
 // --- executors ---
 
 Status ExecutorStore::Put(const std::string& job_id, const std::string& executor,
-                          const std::string& token, std::int64_t now_ms) {
+                          const std::string& token, std::int64_t now_ms, int attempt) {
   Statement st(db_->handle(),
-               "INSERT OR REPLACE INTO executor_jobs (job_id, executor, token, submitted_at_ms) "
-               "VALUES (?,?,?,?)");
+               "INSERT OR REPLACE INTO executor_jobs (job_id, executor, token, submitted_at_ms, "
+               "attempt) VALUES (?,?,?,?,?)");
   st.Bind(1, job_id).Bind(2, executor).Bind(3, token).Bind(4, now_ms);
+  st.Bind(5, static_cast<std::int64_t>(attempt));
   return st.Run("handing job " + job_id + " to " + executor);
 }
 
@@ -545,7 +546,7 @@ Status ExecutorStore::SetReportedSeq(const std::string& job_id, std::uint64_t se
 
 Status ExecutorStore::Get(const std::string& job_id, ExecutorJob* out) {
   Statement st(db_->handle(),
-               "SELECT executor, external_id, token, reported_seq, submitted_at_ms "
+               "SELECT executor, external_id, token, reported_seq, submitted_at_ms, attempt "
                "FROM executor_jobs WHERE job_id = ?");
   st.Bind(1, job_id);
   const int rc = st.Step();
@@ -559,6 +560,7 @@ Status ExecutorStore::Get(const std::string& job_id, ExecutorJob* out) {
   out->token = st.Text(2);
   out->reported_seq = static_cast<std::uint64_t>(st.Int(3));
   out->submitted_at_ms = st.Int(4);
+  out->attempt = static_cast<int>(st.Int(5));
   return Status::Ok();
 }
 

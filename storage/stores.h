@@ -136,6 +136,7 @@ struct ExecutorJob {
   std::string token;               // the worker's bearer token
   std::uint64_t reported_seq = 0;  // the last worker event taken in
   std::int64_t submitted_at_ms = 0;
+  int attempt = 1;  // 1 for the first hand-over, then one more each time it is run again
 };
 
 class ExecutorStore {
@@ -143,7 +144,7 @@ class ExecutorStore {
   explicit ExecutorStore(Database* db) : db_(db) {}
   // Records (or renews, for a new attempt) the hand-over; external id and reports start afresh.
   Status Put(const std::string& job_id, const std::string& executor, const std::string& token,
-             std::int64_t now_ms);
+             std::int64_t now_ms, int attempt = 1);
   Status SetExternalId(const std::string& job_id, const std::string& external_id);
   Status SetReportedSeq(const std::string& job_id, std::uint64_t seq);
   Status Get(const std::string& job_id, ExecutorJob* out);

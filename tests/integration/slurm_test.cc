@@ -277,6 +277,58 @@ TEST_F(SlurmTest, AWorkerKilledWithSigkillFailsItsJobWithTheReason) {
   EXPECT_THAT(failed.value("error", ""), HasSubstr(SlurmIdOf(*d, job)));
 }
 
+// With --slurm-max-attempts 2 a worker killed mid-run is run again: the new worker replays the
+// run, skipping what was stored, and the job ends with every event once and exactly the result
+// of an uninterrupted run (`wheelwear run` of the same case).
+TEST_F(SlurmTest, AKilledWorkerIsRunAgainAndItsJobEndsAsIfUninterrupted) {
+  auto d = SlurmDaemon("data", {"--slurm-max-attempts", "2"});
+  const std::string case_file = WriteFile("case.json", Case(6.0));
+  const auto submitted = Cli(*d, {"submit", case_file, "--json"});
+  ASSERT_EQ(submitted.exit_code, 0) << submitted.err;
+  const std::string job = json::parse(submitted.out).at("job_id");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (Show(*d, job).value("progress", 0.0) < 0.2 &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const std::string first_sid = SlurmIdOf(*d, job);
+  const auto pids = RunCommand({"pgrep", "-f", "worker --server .* --job " + job});
+  ASSERT_EQ(pids.exit_code, 0) << "no worker process for " << job;
+  for (std::istringstream in(pids.out); in;) {
+    int pid = 0;
+    if (in >> pid) kill(pid, SIGKILL);
+  }
+  const json done = WaitForState(*d, job, "SUCCEEDED", std::chrono::seconds(120));
+  ASSERT_EQ(done.value("state", ""), "SUCCEEDED") << done.dump();
+  EXPECT_NE(SlurmIdOf(*d, job), first_sid);  // a second Slurm job ran it
+
+  const auto events = Events(*d, job);
+  int results = 0, snapshots = 0, again = 0;
+  for (size_t i = 0; i < events.size(); ++i) {
+    EXPECT_EQ(events[i].at("seq"), i + 1);
+    results += events[i].at("type") == "result" ? 1 : 0;
+    snapshots += events[i].at("type") == "snapshot" ? 1 : 0;
+    if (events[i].at("type") == "state" &&
+        events[i].at("reason").get<std::string>().find("attempt 2 of 2") != std::string::npos) {
+      ++again;
+    }
+  }
+  EXPECT_EQ(again, 1);
+  EXPECT_EQ(results, 1);
+  const auto result = Cli(*d, {"result", job, "--json"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const json r = json::parse(result.out);
+  int changes = 0;
+  for (const auto& [wheel, w] : r.at("wheels").items())
+    changes += w.at("profile_changes").get<int>();
+  EXPECT_EQ(snapshots, changes + 4);
+  const auto local =
+      RunCommand({WHEELWEAR_BINARY, "run", case_file, "--out", (dir_.path() / "local").string()},
+                 std::chrono::seconds(120));
+  ASSERT_EQ(local.exit_code, 0) << local.err;
+  EXPECT_EQ(json::parse(Slurp(dir_.path() / "local" / "summary.json")), r);
+}
+
 // The daemon stops in the middle of a sweep and starts again on the same address: the workers
 // wait for it, and every job ends with every event exactly once.
 TEST_F(SlurmTest, ADaemonRestartMidSweepLosesNoJobAndNoEvent) {
