@@ -50,6 +50,7 @@ struct GeometryOptionsCli {
   double max_shift_m = 0.015;
   double shift_step_m = 1e-4;
   double smooth_mm = 4.0;
+  bool no_roll = false;
   std::string format = "csv";
   std::string plot;
 };
@@ -221,6 +222,7 @@ void RunGeometry(const GeometryOptionsCli& o) {
   options.max_shift_m = o.max_shift_m;
   options.shift_step_m = o.shift_step_m;
   options.smoothing.cutoff_wavelength_m = o.smooth_mm * 1e-3;
+  options.wheelset_roll = !o.no_roll;
   const geometry::WheelsetGeometry g(lw, rw, lr, rr, track, options);
   const geometry::ContactTable t = g.CalcTable();
   std::vector<double> ys, dr;
@@ -387,6 +389,10 @@ void RegisterGeometryCommands(CLI::App& app) {
       ->capture_default_str();
   geo->add_option("--shift-step-m", o->shift_step_m, "step of the shifts (m)")
       ->capture_default_str();
+  geo->add_flag(
+      "--no-roll", o->no_roll,
+      "hold the wheelset level (roll 0), the convention of the EN 15302 benchmark's Delta "
+      "r functions (docs/model.md); default: it rolls onto both rails");
   geo->add_option("--smooth-mm", o->smooth_mm, "profile smoothing cutoff wavelength (mm; 0: none)")
       ->capture_default_str();
   geo->add_option("--format", o->format, "csv (columns with units) or json")

@@ -86,6 +86,7 @@ grpc::Status ComputeContactGeometry(const v1::ComputeContactGeometryRequest& req
   geometry::GeometryOptions options;
   options.max_shift_m = request.max_shift_m() != 0 ? request.max_shift_m() : 0.015;
   options.shift_step_m = request.shift_step_m() != 0 ? request.shift_step_m() : 1e-4;
+  options.wheelset_roll = !request.hold_level();
   if (!(options.max_shift_m > 0 && options.max_shift_m <= 0.05)) {
     return invalid("max_shift_m: must be in (0, 0.05] m");
   }

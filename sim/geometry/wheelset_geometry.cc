@@ -280,7 +280,13 @@ GeometryRow WheelsetGeometry::SolveRow(double y_w, double roll, size_t left_hint
   std::fill(gaps_left->begin() + static_cast<std::ptrdiff_t>(fl_hi), gaps_left->end(), kInf);
   std::fill(gaps_right->begin(), gaps_right->begin() + static_cast<std::ptrdiff_t>(fr_lo), kInf);
   std::fill(gaps_right->begin() + static_cast<std::ptrdiff_t>(fr_hi), gaps_right->end(), kInf);
-  for (int it = 0; it < 60; ++it) {
+  if (!options_.wheelset_roll) {
+    // Held level: each wheel's closest point to its rail, no iteration.
+    phi = 0;
+    full_l = Scan(left_, y_w, phi, fl_lo, fl_hi, gaps_left);
+    full_r = Scan(right_, -y_w, -phi, fr_lo, fr_hi, gaps_right);
+  }
+  for (int it = 0; it < 60 && options_.wheelset_roll; ++it) {
     l = Scan(left_, y_w, phi, l_lo, l_hi, nullptr);
     r = Scan(right_, -y_w, -phi, r_lo, r_hi, nullptr);
     // The right side's roll is -phi: its derivative changes sign. Steps are limited to 2 mrad
@@ -311,7 +317,8 @@ GeometryRow WheelsetGeometry::SolveRow(double y_w, double roll, size_t left_hint
   row.roll_rad = phi;
   row.left = Contact(left_, y_w, phi, *gaps_left, full_l);
   row.right = Contact(right_, -y_w, -phi, *gaps_right, full_r);
-  row.vertical_m = -full_l.gap;
+  // Level, the wheels' gaps differ: the wheelset sits on the closer contact.
+  row.vertical_m = options_.wheelset_roll ? -full_l.gap : -std::min(full_l.gap, full_r.gap);
   row.delta_r_m = row.left.main.rolling_radius_m - row.right.main.rolling_radius_m;
   *left_index = full_l.index;
   *right_index = full_r.index;

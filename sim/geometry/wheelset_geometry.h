@@ -34,6 +34,10 @@ struct GeometryOptions {
   double two_point_gap_m = 1e-4;             // a second local minimum within this gap
   double two_point_min_separation_m = 2e-3;  // ... and this far from the first
   bool flange_onsets = true;                 // refine the flange contact onsets (bisection)
+  // The wheelset rolls so that both wheels touch their rails (the physics, and the dynamics'
+  // tables). False holds it level (roll 0), each wheel at its own closest point: the convention
+  // of the EN 15302 benchmark, whose reference Delta r functions it reproduces (docs/model.md).
+  bool wheelset_roll = true;
   profile::SmoothingOptions smoothing;
 };
 

@@ -50,6 +50,27 @@ TEST(CliGeometry, JsonHasTheDocumentedStructure) {
   EXPECT_NEAR(first["conicity"].get<double>(), 0.05, 0.005);
 }
 
+// --no-roll holds the wheelset level: roll 0 in every row, the same contact at the centre, and
+// a smaller rolling radius difference far out, where the roll brings the flange nearer.
+TEST(CliGeometry, NoRollHoldsTheWheelsetLevel) {
+  const auto level = Cli({"geometry", "--wheel", "s1002", "--rail", "uic60", "--setup", "en",
+                          "--no-roll", "--format", "json"});
+  const auto rolling =
+      Cli({"geometry", "--wheel", "s1002", "--rail", "uic60", "--setup", "en", "--format", "json"});
+  ASSERT_EQ(level.exit_code, 0) << level.err;
+  ASSERT_EQ(rolling.exit_code, 0) << rolling.err;
+  const auto l = nlohmann::json::parse(level.out).at("rows");
+  const auto r = nlohmann::json::parse(rolling.out).at("rows");
+  ASSERT_EQ(l.size(), r.size());
+  for (const auto& row : l) EXPECT_EQ(row.at("roll_rad").get<double>(), 0.0);
+  const size_t centre = l.size() / 2;
+  EXPECT_NEAR(l[centre].at("delta_r_m").get<double>(), r[centre].at("delta_r_m").get<double>(),
+              1e-6);
+  const size_t far = centre + 60;  // +6 mm
+  EXPECT_NEAR(l[far].at("y_w_m").get<double>(), 0.006, 1e-9);
+  EXPECT_LT(l[far].at("delta_r_m").get<double>(), r[far].at("delta_r_m").get<double>());
+}
+
 TEST(CliGeometry, CsvColumnsCarryUnits) {
   const auto r = Cli({"geometry", "--wheel", "s1002", "--rail", "uic60", "--setup", "en",
                       "--max-shift-m", "0.005"});

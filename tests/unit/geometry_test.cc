@@ -208,14 +208,11 @@ Profile ReadProfile(const std::string& file, ProfileKind kind) {
   return *profile::ParseProfileText(text.str(), kind, file, file).profile;
 }
 
-// From the reference profiles (wheels R-UIC519-A/B/H/I on rail S-UIC519-A, Annex E: gauge
+// The table of a reference case (wheels R-UIC519-A/B/H/I on rail S-UIC519-A, Annex E: gauge
 // 1435 mm, flange back distance 1360 mm, 920 and 918 mm wheels). The reference rail is given
 // already inclined 1:40 and placed with its gauge point at (-32.5, -14) mm, so no cant is added
-// and the gauge is measured there. Within the band for amplitudes up to 4.5 mm (tread contact):
-// all of them, or 90% where a worn profile's contact point jumps within that range. Beyond, our
-// flange contact comes some 0.2 mm of shift earlier than the reference's (noted in the issue).
-TEST_P(En15302, ConicityFromTheReferenceProfiles) {
-  const EnCase& c = GetParam();
+// and the gauge is measured there.
+ContactTable EnTable(const EnCase& c, bool wheelset_roll, double max_shift_m) {
   const Profile rail = ReadProfile(kDir + "SUIC519A.txt", ProfileKind::kRail);
   const double top_mm = *std::max_element(rail.z_m.begin(), rail.z_m.end()) * 1e3;
   TrackSetup track;
@@ -226,11 +223,18 @@ TEST_P(En15302, ConicityFromTheReferenceProfiles) {
   track.left_nominal_radius_m = c.left_radius_m;
   track.right_nominal_radius_m = c.right_radius_m;
   GeometryOptions options;
-  options.max_shift_m = 0.0075;
+  options.max_shift_m = max_shift_m;
+  options.wheelset_roll = wheelset_roll;
   const WheelsetGeometry g(ReadProfile(kDir + "RUIC519" + c.left + ".txt", ProfileKind::kWheel),
                            ReadProfile(kDir + "RUIC519" + c.right + ".txt", ProfileKind::kWheel),
                            rail, rail, track, options);
-  const ContactTable t = g.CalcTable();
+  return g.CalcTable();
+}
+
+// Our conicities at the reference amplitudes up to `max_amplitude_mm`: how many were checked
+// (the table reaches far enough) and how many are within the Annex F band.
+std::pair<int, int> InBandCount(const EnCase& c, const ContactTable& t, double max_amplitude_mm,
+                                bool report) {
   std::vector<double> y, dr;
   for (const auto& row : t.rows()) {
     y.push_back(row.y_w_m);
@@ -243,18 +247,66 @@ TEST_P(En15302, ConicityFromTheReferenceProfiles) {
   const auto ours = EquivalentConicity(y, dr, amps);
   int checked = 0, in_band = 0;
   for (size_t i = 0; i < amps.size(); ++i) {
-    if (amp_mm[i] > 4.5 + 1e-9) continue;
+    if (amp_mm[i] > max_amplitude_mm + 1e-9 || std::isnan(ours[i])) continue;
     ++checked;
-    ASSERT_FALSE(std::isnan(ours[i])) << c.name << " " << amp_mm[i];
     if (InBand(ours[i], tan_ref[i])) {
       ++in_band;
-    } else if (!c.central_contact_jump) {
+    } else if (report) {
       ADD_FAILURE() << c.name << " amplitude " << amp_mm[i] << " mm: " << ours[i] << " vs "
                     << tan_ref[i];
     }
   }
+  return {checked, in_band};
+}
+
+// Held level (wheelset_roll false), the benchmark's convention: every tabulated amplitude is
+// within the Annex F band, flange contact included, but for 1 of 66 (E2) and 3 of 66 where the
+// worn profile H's contact point jumps (E3). With the wheelset rolling as it does, the flange
+// contact comes ~0.2 mm of shift earlier and only the tread range (up to 4.5 mm) stays in band:
+// the benchmark's Delta r functions neglect the roll (docs/model.md).
+TEST_P(En15302, ConicityFromTheReferenceProfilesHeldLevel) {
+  const EnCase& c = GetParam();
+  const auto [checked, in_band] =
+      InBandCount(c, EnTable(c, /*wheelset_roll=*/false, 0.0095), 99.0, false);
+  EXPECT_EQ(checked, 66) << c.name;
+  EXPECT_GE(in_band, c.central_contact_jump ? 63 : 65) << c.name;
+}
+
+// Rolling: within the band for amplitudes up to 4.5 mm (tread contact), all of them, or 33 of
+// 36 where a worn profile's contact point jumps within that range.
+TEST_P(En15302, ConicityFromTheReferenceProfilesRollingInTheTreadRange) {
+  const EnCase& c = GetParam();
+  const auto [checked, in_band] =
+      InBandCount(c, EnTable(c, /*wheelset_roll=*/true, 0.0075), 4.5, !c.central_contact_jump);
   EXPECT_EQ(checked, 36);
   EXPECT_GE(in_band, c.central_contact_jump ? 33 : 36) << c.name;
+}
+
+// Held level, the Delta r function itself follows the reference one: within 0.1 mm on the tread
+// (|y| <= 5 mm) for the new profiles A and B, but at the contact point's jump of profile B
+// (Delta r 0.145 to 1.95 mm between 2.9 and 3.0 mm in the reference), which ours makes within
+// the next 0.1 mm.
+TEST(En15302Level, DeltaRFollowsTheReferenceFunction) {
+  for (const EnCase& c : {kCases[0], kCases[1]}) {
+    const ContactTable t = EnTable(c, false, 0.0095);
+    std::ifstream in(kDir + "delta_r_" + c.name + ".txt");
+    std::vector<double> ref;
+    for (double v; in >> v;) ref.push_back(v);
+    int compared = 0;
+    for (size_t k = 0; k < ref.size(); ++k) {
+      const double y = (c.dr_y0_mm + 0.1 * static_cast<double>(k)) * 1e-3;
+      if (std::abs(y) > 5e-3 + 1e-9) continue;
+      const bool jump = (k > 0 && std::abs(ref[k] - ref[k - 1]) > 0.5) ||
+                        (k + 1 < ref.size() && std::abs(ref[k + 1] - ref[k]) > 0.5);
+      if (jump) continue;
+      const auto row = static_cast<size_t>(std::lround((y - t.y_min_m()) / t.step_m()));
+      ASSERT_NEAR(t.rows()[row].y_w_m, y, 1e-9);
+      EXPECT_NEAR(t.rows()[row].delta_r_m * 1e3, ref[k], 0.1)
+          << c.name << " y = " << y * 1e3 << " mm";
+      ++compared;
+    }
+    EXPECT_GE(compared, 97) << c.name;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, En15302, ::testing::ValuesIn(kCases),
