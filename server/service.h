@@ -1,5 +1,5 @@
-// The wheelwear.v1.Wheelwear gRPC service: a thin layer over the JobManager. RPCs not implemented
-// yet answer UNIMPLEMENTED (the generated base class does so).
+// The wheelwear.v1.Wheelwear gRPC service: a thin layer over the JobManager that checks the
+// bearer token of each call (when the daemon has tokens) and the request's ids.
 #pragma once
 
 #include <chrono>
