@@ -10,6 +10,7 @@
 #include <google/protobuf/util/time_util.h>
 #include <grpcpp/grpcpp.h>
 
+#include "bench/daemon_fixtures.h"
 #include "jobspec/jobspec.h"
 #include "server/daemon.h"
 #include "wheelwear/v1/service.grpc.pb.h"
@@ -18,40 +19,25 @@ namespace {
 
 namespace v1 = wheelwear::v1;
 
-v1::JobSpec Spec(double simulated_time_s) {
-  v1::JobSpec spec;
-  spec.mutable_wheel_profile()->set_name("aar-1in20");
-  spec.mutable_rail_profile()->set_name("rail-132re");
-  spec.set_speed_m_per_s(20.1168);
-  spec.set_friction_coefficient(0.5);
-  spec.set_simulated_time_s(simulated_time_s);
-  spec.set_time_step_s(0.001);
-  spec.set_history_interval_s(0.01);
-  return spec;
-}
+using wheelwear::bench::LoopbackDaemon;
+using wheelwear::bench::QuickSpec;
+using wheelwear::bench::TempData;
 
 void BM_SubmitJobWithWatchers(benchmark::State& state) {
   const int watchers = static_cast<int>(state.range(0));
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("wheelwear-bench-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  wheelwear::server::DaemonConfig config;
-  config.listen_address = "127.0.0.1:0";
-  config.data_dir = dir;
-  config.workers = 1;
+  const auto dir = TempData("submit");
+  const wheelwear::server::DaemonConfig config = LoopbackDaemon(dir, 1);
   wheelwear::server::Daemon daemon;
   std::string error;
   if (!daemon.Start(config, &error)) {
     state.SkipWithError(error.c_str());
     return;
   }
-  auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(daemon.port()),
-                                     grpc::InsecureChannelCredentials());
-  auto stub = v1::Wheelwear::NewStub(channel);
+  auto stub = wheelwear::bench::LoopbackStub(daemon.port());
   v1::Job running;
   {
     v1::SubmitJobRequest request;
-    *request.mutable_spec() = Spec(600);
+    *request.mutable_spec() = QuickSpec(600);
     grpc::ClientContext context;
     stub->SubmitJob(&context, request, &running);
   }
@@ -72,7 +58,7 @@ void BM_SubmitJobWithWatchers(benchmark::State& state) {
   std::vector<double> ms;
   for (auto _ : state) {
     v1::SubmitJobRequest request;
-    *request.mutable_spec() = Spec(0.1);
+    *request.mutable_spec() = QuickSpec(0.1);
     request.mutable_spec()->set_dynamics_only(true);
     grpc::ClientContext context;
     v1::Job job;
@@ -101,25 +87,20 @@ BENCHMARK(BM_SubmitJobWithWatchers)->Arg(0)->Arg(50)->Iterations(300)->UseRealTi
 void BM_JobRunTimeWithWatchers(benchmark::State& state) {
   const int watchers = static_cast<int>(state.range(0));
   const bool light = state.range(1) != 0;
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("wheelwear-bench-run-" + std::to_string(::getpid()));
   std::vector<double> seconds;
+  std::filesystem::path dir;
   for (auto _ : state) {
-    std::filesystem::remove_all(dir);
-    wheelwear::server::DaemonConfig config;
-    config.listen_address = "127.0.0.1:0";
-    config.data_dir = dir;
-    config.workers = 1;
+    dir = TempData("run");
+    const wheelwear::server::DaemonConfig config = LoopbackDaemon(dir, 1);
     wheelwear::server::Daemon daemon;
     std::string error;
     if (!daemon.Start(config, &error)) {
       state.SkipWithError(error.c_str());
       return;
     }
-    auto stub = v1::Wheelwear::NewStub(grpc::CreateChannel(
-        "127.0.0.1:" + std::to_string(daemon.port()), grpc::InsecureChannelCredentials()));
+    auto stub = wheelwear::bench::LoopbackStub(daemon.port());
     v1::SubmitJobRequest request;
-    *request.mutable_spec() = Spec(4);
+    *request.mutable_spec() = QuickSpec(4);
     request.mutable_spec()->mutable_wear()->set_scale_factor(0.03);
     v1::Job job;
     {

@@ -12,6 +12,7 @@
 #include <benchmark/benchmark.h>
 #include <grpcpp/grpcpp.h>
 
+#include "bench/daemon_fixtures.h"
 #include "server/daemon.h"
 #include "server/job_manager.h"
 #include "server/service.h"
@@ -24,24 +25,9 @@ namespace {
 namespace v1 = wheelwear::v1;
 using Clock = std::chrono::steady_clock;
 
-v1::JobSpec Spec(double simulated_time_s) {
-  v1::JobSpec spec;
-  spec.mutable_wheel_profile()->set_name("aar-1in20");
-  spec.mutable_rail_profile()->set_name("rail-132re");
-  spec.set_speed_m_per_s(20.1168);
-  spec.set_friction_coefficient(0.5);
-  spec.set_simulated_time_s(simulated_time_s);
-  spec.set_time_step_s(0.001);
-  spec.set_history_interval_s(0.01);
-  return spec;
-}
-
-std::filesystem::path TempData(const char* what) {
-  auto dir = std::filesystem::temp_directory_path() /
-             (std::string("wheelwear-bench-") + what + "-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  return dir;
-}
+using wheelwear::bench::LoopbackDaemon;
+using wheelwear::bench::QuickSpec;
+using wheelwear::bench::TempData;
 
 void BM_SweepOf20(benchmark::State& state, const std::string& executor) {
   if (executor == "slurm" && std::getenv("SLURM_CONF") == nullptr) {
@@ -49,11 +35,8 @@ void BM_SweepOf20(benchmark::State& state, const std::string& executor) {
     return;
   }
   for (auto _ : state) {
-    const auto dir = TempData(executor.c_str());
-    wheelwear::server::DaemonConfig config;
-    config.listen_address = "127.0.0.1:0";
-    config.data_dir = dir;
-    config.workers = 2;
+    const auto dir = TempData(executor);
+    wheelwear::server::DaemonConfig config = LoopbackDaemon(dir, 2);
     config.executor = executor;
     config.slurm.worker_binary = WHEELWEARD_BINARY;
     wheelwear::server::Daemon daemon;
@@ -62,10 +45,9 @@ void BM_SweepOf20(benchmark::State& state, const std::string& executor) {
       state.SkipWithError(error.c_str());
       return;
     }
-    auto stub = v1::Wheelwear::NewStub(grpc::CreateChannel(
-        "127.0.0.1:" + std::to_string(daemon.port()), grpc::InsecureChannelCredentials()));
+    auto stub = wheelwear::bench::LoopbackStub(daemon.port());
     v1::SubmitSweepRequest request;
-    *request.mutable_base() = Spec(0.5);
+    *request.mutable_base() = QuickSpec(0.5);
     auto* p = request.add_parameters();
     p->set_path("track.seed");
     p->mutable_range()->set_start(1);
@@ -138,14 +120,13 @@ void BM_IngestFromWorkers(benchmark::State& state) {
   builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
   builder.RegisterService(&service);
   auto server = builder.BuildAndStart();
-  auto stub = v1::Wheelwear::NewStub(
-      grpc::CreateChannel("127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials()));
+  auto stub = wheelwear::bench::LoopbackStub(port);
 
   for (auto _ : state) {
     std::vector<std::string> ids;
     for (int w = 0; w < kWorkers; ++w) {
       v1::SubmitJobRequest request;
-      *request.mutable_spec() = Spec(1);
+      *request.mutable_spec() = QuickSpec(1);
       grpc::ClientContext context;
       v1::Job job;
       stub->SubmitJob(&context, request, &job);

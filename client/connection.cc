@@ -70,9 +70,11 @@ std::string FromEnv(const std::string& flag, const char* name) {
 }
 
 std::string ReadOption(const std::string& option, const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CommandError{kExitUsage, option + ": cannot read " + path};
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  try {
+    return ReadFileOrThrow(path);
+  } catch (const CommandError& e) {
+    throw CommandError{e.exit_code, option + ": " + e.message};
+  }
 }
 
 }  // namespace

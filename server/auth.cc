@@ -52,4 +52,19 @@ bool LoadTokenFile(const std::string& path, std::vector<std::string>* tokens, st
   return true;
 }
 
+bool ReadPemFile(const std::string& flag, const std::filesystem::path& path, std::string* out,
+                 std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = flag + ": cannot read " + path.string();
+    return false;
+  }
+  out->assign(std::istreambuf_iterator<char>(in), {});
+  if (out->find("-----BEGIN") == std::string::npos) {
+    *error = flag + ": " + path.string() + " is not a PEM file";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace wheelwear::server

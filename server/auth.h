@@ -2,6 +2,7 @@
 // workers an executor starts. Compared in constant time.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -21,5 +22,10 @@ std::string NewToken();
 // A token file: one token per line; blank lines and lines starting with # are skipped. False
 // with one readable line when the file cannot be read or holds no token.
 bool LoadTokenFile(const std::string& path, std::vector<std::string>* tokens, std::string* error);
+
+// A PEM file's text (certificates, keys); false with "FLAG: cannot read PATH" or "FLAG: PATH is
+// not a PEM file".
+bool ReadPemFile(const std::string& flag, const std::filesystem::path& path, std::string* out,
+                 std::string* error);
 
 }  // namespace wheelwear::server

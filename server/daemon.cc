@@ -17,26 +17,6 @@
 
 namespace wheelwear::server {
 
-namespace {
-
-// A PEM file's text; false with "FLAG: cannot read PATH" (or "is empty").
-bool ReadPem(const char* flag, const std::filesystem::path& path, std::string* out,
-             std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = std::string(flag) + ": cannot read " + path.string();
-    return false;
-  }
-  out->assign(std::istreambuf_iterator<char>(in), {});
-  if (out->find("-----BEGIN") == std::string::npos) {
-    *error = std::string(flag) + ": " + path.string() + " is not a PEM file";
-    return false;
-  }
-  return true;
-}
-
-}  // namespace
-
 Daemon::Daemon() = default;
 Daemon::~Daemon() { Shutdown(); }
 
@@ -77,14 +57,14 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
   std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
   if (!config.tls_cert.empty() || !config.tls_key.empty()) {
     std::string cert, key, client_ca;
-    if (!ReadPem("--tls-cert", config.tls_cert, &cert, error) ||
-        !ReadPem("--tls-key", config.tls_key, &key, error)) {
+    if (!ReadPemFile("--tls-cert", config.tls_cert, &cert, error) ||
+        !ReadPemFile("--tls-key", config.tls_key, &key, error)) {
       return false;
     }
     grpc::SslServerCredentialsOptions tls(GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE);
     tls.pem_key_cert_pairs.push_back({key, cert});
     if (!config.tls_client_ca.empty()) {
-      if (!ReadPem("--tls-client-ca", config.tls_client_ca, &client_ca, error)) return false;
+      if (!ReadPemFile("--tls-client-ca", config.tls_client_ca, &client_ca, error)) return false;
       tls.pem_root_certs = client_ca;
       tls.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
     }

@@ -120,7 +120,6 @@ std::string NewJobId() { return NewId("j"); }
 
 JobManager::JobManager(storage::Database* db, const JobManagerOptions& options)
     : db_(db), options_(options) {
-  if (options_.executor == "slurm") slurm_ = std::make_unique<Slurm>(options_.slurm);
   // Jobs left by an earlier run. Queued ones are queued again. Those handed to Slurm are followed
   // again where they are (their workers retry their reports until the daemon is back). Those a
   // local worker was running are replayed (below).
@@ -138,11 +137,11 @@ JobManager::JobManager(storage::Database* db, const JobManagerOptions& options)
       storage::ExecutorJob record;
       const bool handed =
           storage::ExecutorStore(db_).Get(j.job_id(), &record).ok() && !record.external_id.empty();
-      if (handed && slurm_ != nullptr) {
+      if (handed && UsesSlurm()) {
         handed_.insert(j.job_id());
       } else if (state == v1::JOB_STATE_QUEUED) {
         queue_.push_back(j.job_id());
-      } else if (!handed && slurm_ == nullptr) {
+      } else if (!handed && !UsesSlurm()) {
         // Interrupted (a crash, kill -9, or a stop): run again, ahead of the queue. The run is
         // deterministic, so replaying it reproduces the events already stored, which are
         // skipped, and then goes on to the same end as an uninterrupted run.
@@ -159,7 +158,7 @@ JobManager::JobManager(storage::Database* db, const JobManagerOptions& options)
 void JobManager::Start(const std::string& daemon_address) {
   std::lock_guard lock(mu_);
   if (!workers_.empty() || stopping_) return;
-  if (slurm_ != nullptr) {
+  if (UsesSlurm()) {
     SlurmOptions o = options_.slurm;
     if (o.server_address.empty()) o.server_address = daemon_address;
     slurm_ = std::make_unique<Slurm>(o);
@@ -470,6 +469,7 @@ grpc::Status JobManager::List(const v1::ListJobsRequest& request, v1::ListJobsRe
 
 grpc::Status JobManager::Cancel(const std::string& job_id, v1::Job* job) {
   std::string slurm_id;
+  Slurm* slurm = nullptr;  // read under the lock: Start sets it
   {
     std::lock_guard lock(mu_);
     storage::JobStore jobs(db_);
@@ -486,11 +486,14 @@ grpc::Status JobManager::Cancel(const std::string& job_id, v1::Job* job) {
       ChangeState(job_id, v1::JOB_STATE_CANCELLED, "cancelled");
       if (handed) slurm_id = record.external_id;
     }
+    slurm = slurm_.get();
     if (storage::Status s = jobs.Get(job_id, job); !s.ok()) return ToGrpc(s);
   }
-  if (!slurm_id.empty()) {
+  // Before Start (a restart's first instants) there is no Slurm yet: the worker then learns of
+  // the cancellation from its next report.
+  if (!slurm_id.empty() && slurm != nullptr) {
     std::string error;
-    if (!slurm_->Cancel(slurm_id, &error)) spdlog::warn("job {}: {}", job_id, error);
+    if (!slurm->Cancel(slurm_id, &error)) spdlog::warn("job {}: {}", job_id, error);
   }
   return grpc::Status::OK;
 }
@@ -1063,8 +1066,8 @@ void JobManager::ReconcileWithSlurm() {
 
 grpc::Status JobManager::Status(v1::ServerStatus* status) {
   std::lock_guard lock(mu_);
-  status->set_executor(slurm_ != nullptr ? "slurm" : "local");
-  status->set_workers(slurm_ != nullptr ? 0u : static_cast<std::uint32_t>(workers_.size()));
+  status->set_executor(options_.executor);
+  status->set_workers(UsesSlurm() ? 0u : static_cast<std::uint32_t>(workers_.size()));
   status->set_queue_length(static_cast<std::uint32_t>(queue_.size()));
   std::map<std::string, std::uint32_t> counts;
   if (storage::Status s = storage::JobStore(db_).CountByState(&counts); !s.ok()) return ToGrpc(s);

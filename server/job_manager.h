@@ -101,6 +101,7 @@ class JobManager {
   int running();
 
  private:
+  bool UsesSlurm() const { return options_.executor == "slurm"; }
   void Work();
   void RunLocal(const std::string& job_id);
   // The Slurm executor's loop: submit queued jobs, follow them, settle those whose worker died.
@@ -160,7 +161,7 @@ class JobManager {
   std::vector<std::thread> workers_;
   // Slurm executor: jobs handed over and not ended, and when each was first seen ended in Slurm
   // while not ended here (its worker died before reporting the end).
-  std::unique_ptr<Slurm> slurm_;
+  std::unique_ptr<Slurm> slurm_;  // made by Start, with the workers' address
   std::set<std::string> handed_;
   std::map<std::string, int> retry_;  // jobs to hand over again, with their next attempt
   std::map<std::string, std::chrono::steady_clock::time_point> ended_in_slurm_;

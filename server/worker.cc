@@ -1,12 +1,12 @@
 #include "server/worker.h"
 
-#include <fstream>
 #include <thread>
 
 #include <grpcpp/grpcpp.h>
 #include <spdlog/spdlog.h>
 
 #include "jobspec/jobspec.h"
+#include "server/auth.h"
 #include "server/job_runner.h"
 #include "wheelwear/v1/service.grpc.pb.h"
 
@@ -32,9 +32,8 @@ class Reporter {
     args.SetMaxReceiveMessageSize(64 << 20);
     std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
     if (!o.tls_ca.empty()) {
-      std::ifstream in(o.tls_ca);
       grpc::SslCredentialsOptions tls;
-      tls.pem_root_certs.assign(std::istreambuf_iterator<char>(in), {});
+      if (!ReadPemFile("--tls-ca", o.tls_ca, &tls.pem_root_certs, &error_)) return;
       credentials = grpc::SslCredentials(tls);
     }
     stub_ = v1::Wheelwear::NewStub(grpc::CreateCustomChannel(o.server_address, credentials, args));
@@ -107,6 +106,10 @@ class Reporter {
 
 int RunWorker(const WorkerOptions& options) {
   Reporter reporter(options);
+  if (!reporter.error().empty()) {  // its settings (the CA file) were unusable
+    spdlog::error("job {}: {}", options.job_id, reporter.error());
+    return 2;
+  }
   v1::StartWorkResponse start;
   if (grpc::Status s = reporter.Start(&start); !s.ok()) {
     spdlog::error("job {}: the daemon at {} refused the worker: {}", options.job_id,

@@ -19,7 +19,8 @@ struct WorkerOptions {
 };
 
 // 0: the job ran to its end (or was not to be run); 1: the simulation could not start;
-// 3: the daemon refused the worker or stayed unreachable. Errors are logged as one line.
+// 2: an unusable setting (the CA file); 3: the daemon refused the worker or stayed unreachable.
+// Errors are logged as one line.
 int RunWorker(const WorkerOptions& options);
 
 }  // namespace wheelwear::server

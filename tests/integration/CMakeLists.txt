@@ -1,6 +1,6 @@
 add_library(wheelwear_test_process STATIC process.cc)
 target_include_directories(wheelwear_test_process PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(wheelwear_test_process PUBLIC wheelwear_base)
+target_link_libraries(wheelwear_test_process PUBLIC wheelwear_base nlohmann_json::nlohmann_json)
 wheelwear_project_target(wheelwear_test_process)
 
 wheelwear_add_test(daemon_test SOURCES daemon_test.cc

@@ -43,6 +43,17 @@ class JobsTest : public ::testing::Test {
     return RunCommand(args, std::chrono::seconds(300));
   }
 
+  // Submits a spec through gRPC; the job as the daemon answered (no id when refused).
+  v1::Job Submit(const v1::JobSpec& spec) {
+    v1::SubmitJobRequest request;
+    *request.mutable_spec() = spec;
+    grpc::ClientContext context;
+    v1::Job job;
+    const grpc::Status s = stub_->SubmitJob(&context, request, &job);
+    EXPECT_TRUE(s.ok()) << s.error_message();
+    return job;
+  }
+
   std::vector<v1::JobEvent> WatchAll(const std::string& job_id, std::uint64_t after_seq = 0) {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(300));
@@ -141,13 +152,8 @@ TEST_F(JobsTest, SubmitWatchAndResultMatchALocalRun) {
 // Events are persisted: a watcher that reconnects with the last seq it saw gets exactly the rest,
 // and after a restart of the daemon the job, its result and its wear history are all still there.
 TEST_F(JobsTest, EventsResumeBySeqAndSurviveARestart) {
-  v1::SubmitJobRequest request;
-  *request.mutable_spec() = QuickstartSpec();
-  v1::Job job;
-  {
-    grpc::ClientContext context;
-    ASSERT_TRUE(stub_->SubmitJob(&context, request, &job).ok());
-  }
+  v1::Job job = Submit(QuickstartSpec());
+  ASSERT_FALSE(job.job_id().empty());
   const auto all = WatchAll(job.job_id());
   ASSERT_GT(all.size(), 10u);
   ASSERT_TRUE(all.back().has_state());
@@ -273,13 +279,8 @@ TEST_F(JobsTest, WatchRedrawsABarOnATerminalAndPrintsPlainLinesElsewhere) {
 
 // omit_profile_points: the same events, snapshots without their points.
 TEST_F(JobsTest, WatchCanOmitProfilePoints) {
-  v1::SubmitJobRequest request;
-  *request.mutable_spec() = QuickstartSpec();
-  v1::Job job;
-  {
-    grpc::ClientContext context;
-    ASSERT_TRUE(stub_->SubmitJob(&context, request, &job).ok());
-  }
+  v1::Job job = Submit(QuickstartSpec());
+  ASSERT_FALSE(job.job_id().empty());
   const auto full = WatchAll(job.job_id());
   grpc::ClientContext context;
   v1::WatchJobRequest watch;
@@ -354,14 +355,10 @@ TEST_F(JobsTest, SubmissionIsIdempotentByRequestId) {
 
 // A long job is cancelled promptly; its watcher ends with CANCELLED and the CLI exits 1.
 TEST_F(JobsTest, CancelStopsARunningJob) {
-  v1::SubmitJobRequest request;
-  *request.mutable_spec() = QuickstartSpec();
-  request.mutable_spec()->set_simulated_time_s(600);
-  v1::Job job;
-  {
-    grpc::ClientContext context;
-    ASSERT_TRUE(stub_->SubmitJob(&context, request, &job).ok());
-  }
+  v1::JobSpec spec = QuickstartSpec();
+  spec.set_simulated_time_s(600);
+  v1::Job job = Submit(spec);
+  ASSERT_FALSE(job.job_id().empty());
   const auto cancel = Cli({"cancel", job.job_id()});
   ASSERT_EQ(cancel.exit_code, 0) << cancel.err;
   const auto watch = Cli({"watch", job.job_id()});
@@ -461,15 +458,11 @@ TEST_F(JobsTest, StoredProfilesAndDeletion) {
   }
 
   // A long job on the stored profile: the profile is in use until the job ends.
-  v1::SubmitJobRequest request;
-  *request.mutable_spec() = QuickstartSpec();
-  request.mutable_spec()->mutable_wheel_profile()->set_name("fleet-wheel-7");
-  request.mutable_spec()->set_simulated_time_s(600);
-  v1::Job job;
-  {
-    grpc::ClientContext context;
-    ASSERT_TRUE(stub_->SubmitJob(&context, request, &job).ok());
-  }
+  v1::JobSpec spec = QuickstartSpec();
+  spec.mutable_wheel_profile()->set_name("fleet-wheel-7");
+  spec.set_simulated_time_s(600);
+  v1::Job job = Submit(spec);
+  ASSERT_FALSE(job.job_id().empty());
   auto delete_profile = [&] {
     grpc::ClientContext context;
     v1::DeleteProfileRequest r;
@@ -510,13 +503,9 @@ TEST_F(JobsTest, SurvivesKillNineMidJobWithTheResultOfAnUninterruptedRun) {
   ASSERT_EQ(daemon_->Stop(SIGTERM, std::chrono::seconds(10)), 0);
   Start({"--workers", "1"});
   auto submit = [&](double simulated_time_s) {
-    v1::SubmitJobRequest request;
-    *request.mutable_spec() = QuickstartSpec();
-    request.mutable_spec()->set_simulated_time_s(simulated_time_s);
-    grpc::ClientContext context;
-    v1::Job job;
-    EXPECT_TRUE(stub_->SubmitJob(&context, request, &job).ok());
-    return job.job_id();
+    v1::JobSpec spec = QuickstartSpec();
+    spec.set_simulated_time_s(simulated_time_s);
+    return Submit(spec).job_id();
   };
   auto result_of = [&](const std::string& id) {
     grpc::ClientContext context;

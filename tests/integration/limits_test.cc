@@ -29,8 +29,7 @@ class LimitsTest : public ::testing::Test {
     return RunCommand(args, std::chrono::seconds(120));
   }
   std::string Case(double simulated_time_s) {
-    json c = json::parse(Slurp(std::string(WHEELWEAR_SOURCE_DIR) + "/examples/quickstart.json"));
-    c["simulated_time_s"] = simulated_time_s;
+    const json c = QuickstartCase(simulated_time_s);
     const auto path = dir_.path() / ("case-" + std::to_string(simulated_time_s) + ".json");
     std::ofstream(path) << c.dump();
     return path.string();

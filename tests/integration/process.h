@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "base/subprocess.h"
 
 namespace wheelwear::testing {
@@ -30,6 +32,16 @@ CommandResult SvgOutline(const std::filesystem::path& svg);
 // server.pem/server.key (for 127.0.0.1 and localhost), client.pem/client.key. False with the
 // reason in `error` when openssl fails.
 bool MakeTestPki(const std::filesystem::path& dir, std::string* error);
+
+#ifdef WHEELWEAR_SOURCE_DIR
+// examples/quickstart.json with its simulated time replaced: the short case most tests run.
+inline nlohmann::json QuickstartCase(double simulated_time_s) {
+  nlohmann::json c =
+      nlohmann::json::parse(Slurp(std::string(WHEELWEAR_SOURCE_DIR) + "/examples/quickstart.json"));
+  c["simulated_time_s"] = simulated_time_s;
+  return c;
+}
+#endif
 
 // A fresh temporary folder, removed with everything in it at destruction.
 class TempDir {

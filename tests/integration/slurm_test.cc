@@ -24,13 +24,6 @@ using json = nlohmann::json;
 const std::filesystem::path kSource = WHEELWEAR_SOURCE_DIR;
 const std::filesystem::path kCluster = kSource / "deploy/slurm/local-cluster.sh";
 
-// The quickstart case, shortened or lengthened.
-json Case(double simulated_time_s) {
-  json c = json::parse(Slurp(kSource / "examples/quickstart.json"));
-  c["simulated_time_s"] = simulated_time_s;
-  return c;
-}
-
 class SlurmTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -101,7 +94,8 @@ class SlurmTest : public ::testing::Test {
   }
 
   std::string Submit(const DaemonProcess& d, double simulated_time_s) {
-    const auto r = Cli(d, {"submit", WriteFile("long.json", Case(simulated_time_s)), "--json"});
+    const auto r =
+        Cli(d, {"submit", WriteFile("long.json", QuickstartCase(simulated_time_s)), "--json"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return r.exit_code == 0 ? json::parse(r.out).at("job_id").get<std::string>() : "";
   }
@@ -133,7 +127,7 @@ class SlurmTest : public ::testing::Test {
 // Eight short cases (2 speeds x 2 wheels x 2 track seeds) run through one job array and give
 // exactly the results of the local executor for each combination.
 TEST_F(SlurmTest, SweepRunsAsOneJobArrayWithTheLocalExecutorsResults) {
-  json sweep = {{"base", Case(1.0)},
+  json sweep = {{"base", QuickstartCase(1.0)},
                 {"parameters",
                  {{{"path", "speed_m_per_s"}, {"values", {20.1168, 26.8224}}},
                   {{"path", "wheel_profile.name"}, {"values", {"aar-1in20", "heumann"}}},
@@ -242,7 +236,7 @@ TEST_F(SlurmTest, WorkersReachADaemonWithTlsAndTokens) {
       SlurmDaemon("data", {"--tls-cert", pki("server.pem"), "--tls-key", pki("server.key"),
                            "--slurm-worker-tls-ca", pki("ca.pem"), "--auth-token-file", tokens});
   const auto r = Cli(*d, {"--tls-ca", pki("ca.pem"), "--token-file", tokens, "submit",
-                          WriteFile("case.json", Case(1.0)), "--watch"});
+                          WriteFile("case.json", QuickstartCase(1.0)), "--watch"});
   EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_THAT(r.out, HasSubstr("SUCCEEDED"));
 }
@@ -282,7 +276,7 @@ TEST_F(SlurmTest, AWorkerKilledWithSigkillFailsItsJobWithTheReason) {
 // of an uninterrupted run (`wheelwear run` of the same case).
 TEST_F(SlurmTest, AKilledWorkerIsRunAgainAndItsJobEndsAsIfUninterrupted) {
   auto d = SlurmDaemon("data", {"--slurm-max-attempts", "2"});
-  const std::string case_file = WriteFile("case.json", Case(6.0));
+  const std::string case_file = WriteFile("case.json", QuickstartCase(6.0));
   const auto submitted = Cli(*d, {"submit", case_file, "--json"});
   ASSERT_EQ(submitted.exit_code, 0) << submitted.err;
   const std::string job = json::parse(submitted.out).at("job_id");
@@ -339,7 +333,7 @@ TEST_F(SlurmTest, ADaemonRestartMidSweepLosesNoJobAndNoEvent) {
     probe->Stop();
   }
   const std::vector<std::string> listen = {"--listen", "127.0.0.1:" + std::to_string(port)};
-  json sweep = {{"base", Case(4.0)},
+  json sweep = {{"base", QuickstartCase(4.0)},
                 {"parameters",
                  {{{"path", "speed_m_per_s"}, {"values", {20.1168, 26.8224}}},
                   {{"path", "track.seed"}, {"values", {1, 2, 3}}}}}};

@@ -32,8 +32,7 @@ class SweepTest : public ::testing::Test {
 
   // A sweep file over the quickstart case, shortened to 1 s of simulated time.
   std::string SweepFile(const json& parameters) {
-    json base = json::parse(Slurp(std::string(WHEELWEAR_SOURCE_DIR) + "/examples/quickstart.json"));
-    base["simulated_time_s"] = 1.0;
+    const json base = QuickstartCase(1.0);
     const auto path = dir_.path() / ("sweep-" + std::to_string(files_++) + ".json");
     std::ofstream(path) << json{{"base", base}, {"parameters", parameters}}.dump(2);
     return path.string();
@@ -84,7 +83,7 @@ TEST_F(SweepTest, RunsEveryCombinationAndTabulatesTheResults) {
     const auto result = Cli({"result", row[0], "--json"});
     ASSERT_EQ(result.exit_code, 0) << result.err;
     const double lf = json::parse(result.out).at("wheels").at("LF").at("relative_wear_rate");
-    EXPECT_NEAR(std::stod(row[4]), lf, 1e-5 * lf) << row[0];
+    EXPECT_NEAR(std::stod(row[4]), lf, 1e-5 * lf) << row[0];  // the table prints 6 digits
     // The job's own spec carries the combination's values.
     const auto shown = json::parse(Cli({"show", row[0], "--json"}).out);
     EXPECT_EQ(shown.at("labels").at("speed_m_per_s"), row[1]);

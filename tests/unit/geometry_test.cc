@@ -282,7 +282,9 @@ TEST_P(En15302, ConicityFromTheReferenceProfilesRollingInTheTreadRange) {
   EXPECT_GE(in_band, c.central_contact_jump ? 33 : 36) << c.name;
 }
 
-// Held level, the Delta r function itself follows the reference one: within 0.1 mm on the tread
+// Held level, the Delta r function itself follows the reference one: within 0.1 mm (the largest
+// difference seen is 0.05 mm, E1 near the centre, where the reference's own profiles are
+// tabulated at 0.07 mm steps) on the tread
 // (|y| <= 5 mm) for the new profiles A and B, but at the contact point's jump of profile B
 // (Delta r 0.145 to 1.95 mm between 2.9 and 3.0 mm in the reference), which ours makes within
 // the next 0.1 mm.

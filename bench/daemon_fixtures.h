@@ -1,0 +1,54 @@
+// What the daemon benchmarks share: a short thesis case as a JobSpec, a fresh temporary data
+// folder, and the settings of an in-process daemon on a free loopback port.
+#pragma once
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <grpcpp/grpcpp.h>
+
+#include "server/config.h"
+#include "wheelwear/v1/job.pb.h"
+#include "wheelwear/v1/service.grpc.pb.h"
+
+namespace wheelwear::bench {
+
+// The quickstart case (45 mph, AAR 1:20 on 132 RE, empty car) for `simulated_time_s`.
+inline wheelwear::v1::JobSpec QuickSpec(double simulated_time_s) {
+  wheelwear::v1::JobSpec spec;
+  spec.mutable_wheel_profile()->set_name("aar-1in20");
+  spec.mutable_rail_profile()->set_name("rail-132re");
+  spec.set_speed_m_per_s(20.1168);
+  spec.set_friction_coefficient(0.5);
+  spec.set_simulated_time_s(simulated_time_s);
+  spec.set_time_step_s(0.001);
+  spec.set_history_interval_s(0.01);
+  return spec;
+}
+
+// An empty folder under the temporary directory, named after `what` and this process.
+inline std::filesystem::path TempData(const std::string& what) {
+  auto dir = std::filesystem::temp_directory_path() /
+             ("wheelwear-bench-" + what + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+inline server::DaemonConfig LoopbackDaemon(const std::filesystem::path& data_dir, int workers) {
+  server::DaemonConfig config;
+  config.listen_address = "127.0.0.1:0";
+  config.data_dir = data_dir;
+  config.workers = workers;
+  return config;
+}
+
+// A client of a daemon listening on 127.0.0.1:`port`.
+inline std::unique_ptr<wheelwear::v1::Wheelwear::Stub> LoopbackStub(int port) {
+  return wheelwear::v1::Wheelwear::NewStub(
+      grpc::CreateChannel("127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials()));
+}
+
+}  // namespace wheelwear::bench
