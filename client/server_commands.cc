@@ -92,6 +92,7 @@ void RegisterServerCommands(CLI::App& app, const GlobalOptions& global) {
     for (const auto& [k, v] : s.jobs_by_state()) by_state[k] = v;
     if (*status_json) {
       const auto& l = s.limits();
+      const auto& w = s.writer();
       std::cout << nlohmann::json{{"executor", s.executor()},
                                   {"workers", s.workers()},
                                   {"queue_length", s.queue_length()},
@@ -106,7 +107,14 @@ void RegisterServerCommands(CLI::App& app, const GlobalOptions& global) {
                                     {"max_sweep_jobs", l.max_sweep_jobs()},
                                     {"max_profile_points", l.max_profile_points()},
                                     {"max_simulated_time_s", l.max_simulated_time_s()},
-                                    {"max_message_bytes", l.max_message_bytes()}}}}
+                                    {"max_message_bytes", l.max_message_bytes()}}},
+                                  {"writer",
+                                   {{"queued", w.queued()},
+                                    {"max_queued", w.max_queued()},
+                                    {"committed", w.committed()},
+                                    {"batches", w.batches()},
+                                    {"coalesced", w.coalesced()},
+                                    {"producers_wait_s", w.producers_wait_s()}}}}
                        .dump()
                 << "\n";
       return;
@@ -117,6 +125,15 @@ void RegisterServerCommands(CLI::App& app, const GlobalOptions& global) {
     for (const auto& [k, v] : s.jobs_by_state()) std::printf(" %s %u", k.c_str(), v);
     std::printf("\nlast 10 min: %u jobs ended, %.2f jobs/min, %.2f simulated s per s\n",
                 s.jobs_ended_recently(), s.jobs_per_minute(), s.simulated_s_per_wall_s());
+    const auto& w = s.writer();
+    std::printf(
+        "event writer: %llu queued (at most %llu), %llu written in %llu transactions, "
+        "%llu progress coalesced, runs waited %.2f s\n",
+        static_cast<unsigned long long>(w.queued()),
+        static_cast<unsigned long long>(w.max_queued()),
+        static_cast<unsigned long long>(w.committed()),
+        static_cast<unsigned long long>(w.batches()),
+        static_cast<unsigned long long>(w.coalesced()), w.producers_wait_s());
   });
 }
 

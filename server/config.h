@@ -21,6 +21,8 @@ struct DaemonConfig {
   size_t max_profile_points = 20000;
   double max_simulated_time_s = 3600;
   size_t max_message_bytes = 16 << 20;
+  // The writer of running jobs' events: events queued at most (storage/event_writer.h).
+  size_t writer_max_queued_events = 1024;
   // TLS: the server's certificate chain and key (PEM files); with a client CA, clients must
   // present a certificate it signed. Empty: plaintext.
   std::filesystem::path tls_cert;

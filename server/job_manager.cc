@@ -153,6 +153,8 @@ JobManager::JobManager(storage::Database* db, const JobManagerOptions& options)
       }
     }
   }
+  writer_ = std::make_unique<storage::EventWriter>(
+      [this](std::vector<storage::EventWriter::Item>* batch) { Write(batch); }, options.writer);
 }
 
 void JobManager::Start(const std::string& daemon_address) {
@@ -195,11 +197,14 @@ void JobManager::Shutdown() {
     std::lock_guard lock(mu_);
     if (stopping_) return;
     stopping_ = true;
+    ++interrupts_;
   }
   work_cv_.notify_all();
   event_cv_.notify_all();
   for (auto& t : workers_) t.join();
   workers_.clear();
+  // The events interrupted runs made are written, so that their replays skip them.
+  writer_->Stop();
 }
 
 bool JobManager::Terminal(v1::JobState s) const {
@@ -306,17 +311,32 @@ void JobManager::Publish(bool committed) {
 }
 
 std::uint64_t JobManager::StoredRunEvents(const std::string& id) {
-  std::uint64_t count = 0;
+  std::uint64_t last = 0;
+  std::uint64_t unnumbered = 0;  // stored by a build before run_index: their count is their place
   std::uint64_t after = 0;
   while (true) {
     std::vector<v1::JobEvent> page;
     if (!storage::EventLog(db_).ReadAfter(id, after, 1000, &page).ok() || page.empty()) break;
     for (const auto& e : page) {
-      count += e.has_progress() || e.has_snapshot() || e.has_history() ? 1u : 0u;
+      if (!e.has_progress() && !e.has_snapshot() && !e.has_history()) continue;
+      last = std::max(last, e.run_index());
+      unnumbered += e.run_index() == 0 ? 1u : 0u;
     }
     after = page.back().seq();
   }
-  return count;
+  return std::max(last, unnumbered);
+}
+
+void JobManager::Write(std::vector<storage::EventWriter::Item>* batch) {
+  std::lock_guard lock(mu_);
+  const storage::Status s =
+      db_->Transaction("writing " + std::to_string(batch->size()) + " events of running jobs", [&] {
+        for (const auto& item : *batch) IngestLocked(item.job_id, item.event);
+        return storage::Status::Ok();
+      });
+  // Lost events of a job that has not ended are made again by its replay at the next start.
+  if (!s.ok()) spdlog::error("{}", s.message());
+  Publish(s.ok());
 }
 
 void JobManager::Ingest(const std::string& id, const v1::JobEvent& e) {
@@ -392,7 +412,7 @@ void JobManager::Work() {
 void JobManager::RunLocal(const std::string& id) {
   v1::Job job;
   simulation::Case c;
-  std::uint64_t skip = 0;  // events a replay reproduces and does not store again
+  std::uint64_t stored = 0;  // run_index of the last event a replay reproduces and does not store
   bool replay = false;
   // Runnable: queued, or interrupted and to be replayed.
   auto runnable = [&] {
@@ -402,7 +422,7 @@ void JobManager::RunLocal(const std::string& id) {
     std::lock_guard lock(mu_);
     if (auto it = replay_.find(id); it != replay_.end()) {
       replay = true;
-      skip = it->second;
+      stored = it->second;
       replay_.erase(it);
     }
     if (!storage::JobStore(db_).Get(id, &job).ok() || !runnable()) return;
@@ -416,28 +436,34 @@ void JobManager::RunLocal(const std::string& id) {
     if (invalid) return ChangeState(id, v1::JOB_STATE_FAILED, *invalid);
     ChangeState(id, v1::JOB_STATE_RUNNING,
                 replay ? "resumed after the daemon stopped: replaying the run from its start, "
-                         "skipping its " +
-                             std::to_string(skip) + " stored progress and snapshot events"
+                         "skipping its first " +
+                             std::to_string(stored) + " progress, snapshot and history events"
                        : "");
   }
+  std::uint64_t interrupts = interrupts_.load();
   const JobRunOutcome outcome = RunJob(c, [&](v1::JobEvent e) {
-    std::lock_guard lock(mu_);
-    if (stopping_ || cancel_requested_.count(id) != 0) return false;
-    if (skip > 0) {
-      --skip;  // stored before the interruption
-      return true;
+    if (interrupts_.load() != interrupts) {
+      std::lock_guard lock(mu_);
+      interrupts = interrupts_.load();
+      if (stopping_ || cancel_requested_.count(id) != 0) return false;
     }
-    Ingest(id, e);
+    if (e.run_index() <= stored) return true;  // stored before the interruption
+    writer_->Append(id, std::move(e));
     return true;
   });
-  std::lock_guard lock(mu_);
-  if (outcome.cancelled && stopping_ && cancel_requested_.count(id) == 0) {
-    // Interrupted by the daemon's shutdown, not by a user: the job stays RUNNING in the
-    // database and the next start replays it, as after a crash.
-    spdlog::info("job {} interrupted by shutdown", id);
-    return;
+  {
+    std::lock_guard lock(mu_);
+    if (outcome.cancelled && stopping_ && cancel_requested_.count(id) == 0) {
+      // Interrupted by the daemon's shutdown, not by a user: the job stays RUNNING in the
+      // database and the next start replays it, as after a crash.
+      spdlog::info("job {} interrupted by shutdown", id);
+      return;
+    }
   }
-  for (const auto& e : outcome.final_events) Ingest(id, e);
+  // Behind the run's events, and stored before the worker takes another job.
+  std::uint64_t ticket = 0;
+  for (const auto& e : outcome.final_events) ticket = writer_->Append(id, e);
+  writer_->WaitCommitted(ticket);
 }
 
 grpc::Status JobManager::Get(const std::string& job_id, v1::Job* job) {
@@ -476,6 +502,7 @@ grpc::Status JobManager::Cancel(const std::string& job_id, v1::Job* job) {
     if (storage::Status s = jobs.Get(job_id, job); !s.ok()) return ToGrpc(s);
     if (Terminal(job->state())) return grpc::Status::OK;
     cancel_requested_.insert(job_id);
+    ++interrupts_;
     storage::ExecutorJob record;
     const bool handed =
         handed_.count(job_id) != 0 && storage::ExecutorStore(db_).Get(job_id, &record).ok();
@@ -1093,6 +1120,14 @@ grpc::Status JobManager::Status(v1::ServerStatus* status) {
   l->set_max_profile_points(static_cast<std::uint32_t>(options_.max_profile_points));
   l->set_max_simulated_time_s(options_.max_simulated_time_s);
   l->set_max_message_bytes(static_cast<std::uint32_t>(options_.max_message_bytes));
+  const storage::EventWriterStats w = writer_->stats();
+  auto* ws = status->mutable_writer();
+  ws->set_queued(w.queued);
+  ws->set_max_queued(w.max_queued);
+  ws->set_committed(w.committed);
+  ws->set_batches(w.batches);
+  ws->set_coalesced(w.coalesced);
+  ws->set_producers_wait_s(w.waited_s);
   return grpc::Status::OK;
 }
 

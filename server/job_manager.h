@@ -1,6 +1,8 @@
 // The daemon's jobs: validation and queueing, a pool of workers running the simulation, every
 // event persisted before watchers are told of it, and the reads the API serves. One SQLite
-// connection, used under one mutex (DESIGN.md: the daemon is the only writer).
+// connection, used under one mutex (DESIGN.md: the daemon is the only writer). The events of
+// local runs reach it through one batching writer (storage/event_writer.h), so a run never waits
+// for the disk or for the mutex unless the writer's queue is full.
 #pragma once
 
 #include <atomic>
@@ -21,6 +23,7 @@
 #include "jobspec/jobspec.h"
 #include "server/slurm.h"
 #include "storage/database.h"
+#include "storage/event_writer.h"
 #include "storage/stores.h"
 #include "wheelwear/v1/job.pb.h"
 #include "wheelwear/v1/service.pb.h"
@@ -41,6 +44,8 @@ struct JobManagerOptions {
   // Runs of a job on Slurm at most: a worker that dies (node failure, killed, time limit) is
   // run again until then, else its job fails with the reason.
   int slurm_max_attempts = 1;
+  // The bound of the writer of local runs' events, and its policy when full: event_writer.h.
+  storage::EventWriterOptions writer;
 };
 
 class JobManager {
@@ -108,6 +113,8 @@ class JobManager {
   void Dispatch();
   void SubmitToSlurm(std::vector<std::string> job_ids);
   void ReconcileWithSlurm();
+  // Writes a batch of local runs' events in one transaction (the writer's commit).
+  void Write(std::vector<storage::EventWriter::Item>* batch);
   // Appends one event of a job (its seq assigned here) and wakes the watchers.
   void Emit(const std::string& job_id, v1::JobEvent event);
   // After a transaction that emitted events: committed, they join the recent events; rolled
@@ -119,7 +126,8 @@ class JobManager {
   void Ingest(const std::string& job_id, const v1::JobEvent& event);
   // The same, inside the caller's transaction.
   void IngestLocked(const std::string& job_id, const v1::JobEvent& event);
-  // How many progress, snapshot and history events of a job are stored: what a replay skips.
+  // The last run_index of a job's stored progress, snapshot and history events: what a replay
+  // skips.
   std::uint64_t StoredRunEvents(const std::string& job_id);
   // Moves a job to `state` with `reason` (a state event, ingested). Called with mu_ held.
   void ChangeState(const std::string& job_id, v1::JobState state, const std::string& reason);
@@ -141,6 +149,8 @@ class JobManager {
   std::condition_variable event_cv_;
   std::deque<std::string> queue_;
   std::set<std::string> cancel_requested_;
+  // Counts cancellations and the shutdown, so that a run sees one without taking mu_.
+  std::atomic<std::uint64_t> interrupts_{0};
   std::map<std::string, std::uint64_t> last_seq_;
   // The most recent events of each job that has not ended, for watchers to read without the
   // database (at most kRecentEvents events and kRecentBytes per job); older ones come from
@@ -168,6 +178,8 @@ class JobManager {
   // Throughput: jobs ended in the last 10 minutes, with their simulated time.
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::deque<std::pair<std::chrono::steady_clock::time_point, double>> ended_;
+  // Last, so that it is made after and stopped before everything its commits use.
+  std::unique_ptr<storage::EventWriter> writer_;
 };
 
 }  // namespace wheelwear::server

@@ -7,8 +7,13 @@
 
 namespace wheelwear::server {
 
-JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& sink) {
+JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& run_sink) {
   const auto start = std::chrono::steady_clock::now();
+  std::uint64_t run_index = 0;
+  auto sink = [&](v1::JobEvent e) {
+    e.set_run_index(++run_index);
+    return run_sink(std::move(e));
+  };
   std::uint32_t changes[4] = {0, 0, 0, 0};
   double reported_t = -1;
   bool stopped_by_sink = false;

@@ -15,8 +15,8 @@ namespace wheelwear::server {
 // Rows of the time history per history event (500 rows of 40 columns: 160 kB).
 inline constexpr size_t kHistoryChunkRows = 500;
 
-// Receives progress, snapshot and history events as the run makes them; returning false stops the
-// run (it then ends as cancelled).
+// Receives progress, snapshot and history events as the run makes them, each with its run_index;
+// returning false stops the run (it then ends as cancelled).
 using JobEventSink = std::function<bool(wheelwear::v1::JobEvent event)>;
 
 struct JobRunOutcome {

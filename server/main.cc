@@ -67,6 +67,11 @@ int main(int argc, char** argv) {
                  "jobs waiting at most (RESOURCE_EXHAUSTED beyond)")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
+  app.add_option("--writer-max-queued-events", config.writer_max_queued_events,
+                 "events of running jobs waiting to be written at most; beyond, progress is "
+                 "coalesced and runs wait for room (docs/operations.md)")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
   app.add_option("--max-sweep-jobs", config.max_sweep_jobs, "combinations of one sweep at most")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();

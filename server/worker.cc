@@ -134,13 +134,10 @@ int RunWorker(const WorkerOptions& options) {
   // Progress comes every 0.5 s of simulated time: each one sends what came before it, snapshots
   // included, in one batch (sooner when the batch grows large).
   // A run again after an earlier worker died: its first events are stored already.
-  std::uint64_t skip = start.skip_events();
-  if (skip > 0) spdlog::info("job {}: replaying {} stored events", options.job_id, skip);
+  const std::uint64_t stored = start.skip_events();
+  if (stored > 0) spdlog::info("job {}: replaying {} stored events", options.job_id, stored);
   const JobRunOutcome outcome = RunJob(c, [&](v1::JobEvent e) {
-    if (skip > 0) {
-      --skip;
-      return true;
-    }
+    if (e.run_index() <= stored) return true;
     const bool progress = e.has_progress();
     reporter.Add(std::move(e));
     return progress || reporter.Full() ? reporter.Flush() : true;

@@ -561,6 +561,65 @@ TEST_F(JobsTest, SurvivesKillNineMidJobWithTheResultOfAnUninterruptedRun) {
   EXPECT_EQ(queued_events.back().state().state(), v1::JOB_STATE_SUCCEEDED);
 }
 
+// With room for one event in the writer's queue, the runs outpace it: progress may be coalesced,
+// but every snapshot, history chunk and result is stored, in order, and the result is the same
+// as with the default queue.
+TEST_F(JobsTest, AWriterQueueOfOneEventLosesNothingButProgress) {
+  const v1::JobSpec spec = QuickstartSpec();
+  auto finished_result = [&](const std::string& id, std::vector<v1::JobEvent>* events) {
+    *events = WatchAll(id);
+    grpc::ClientContext context;
+    v1::GetResultRequest r;
+    r.set_job_id(id);
+    v1::Result result;
+    EXPECT_TRUE(stub_->GetResult(&context, r, &result).ok());
+    return result;
+  };
+  std::vector<v1::JobEvent> reference_events;
+  const v1::Result reference = finished_result(Submit(spec).job_id(), &reference_events);
+  ASSERT_EQ(daemon_->Stop(SIGTERM, std::chrono::seconds(10)), 0);
+  Start({"--workers", "2", "--writer-max-queued-events", "1"});
+  // Two at once, so that their events compete for the one place.
+  const std::string a = Submit(spec).job_id();
+  const std::string b = Submit(spec).job_id();
+  for (const std::string& id : {a, b}) {
+    SCOPED_TRACE(id);
+    std::vector<v1::JobEvent> events;
+    const v1::Result result = finished_result(id, &events);
+    EXPECT_EQ(result.SerializeAsString(), reference.SerializeAsString());
+    ASSERT_FALSE(events.empty());
+    EXPECT_EQ(events.back().state().state(), v1::JOB_STATE_SUCCEEDED);
+    std::uint64_t last_index = 0;
+    std::vector<std::string> kept;  // everything but progress, as in the reference
+    for (size_t i = 0; i < events.size(); ++i) {
+      EXPECT_EQ(events[i].seq(), i + 1);
+      if (events[i].run_index() > 0) {
+        EXPECT_GT(events[i].run_index(), last_index);
+        last_index = events[i].run_index();
+      }
+      if (!events[i].has_progress()) kept.push_back(events[i].has_state() ? "state" : "other");
+    }
+    std::vector<std::string> expected;
+    size_t progress_events = 0;
+    for (const auto& e : reference_events) {
+      if (!e.has_progress()) expected.push_back(e.has_state() ? "state" : "other");
+      progress_events += e.has_progress() ? 1u : 0u;
+    }
+    EXPECT_EQ(kept, expected);
+    EXPECT_EQ(last_index, reference_events[reference_events.size() - 3].run_index());
+    EXPECT_LE(events.size(), reference_events.size());
+    EXPECT_GE(events.size(), reference_events.size() - progress_events);
+  }
+  grpc::ClientContext context;
+  v1::ServerStatus status;
+  ASSERT_TRUE(stub_->GetStatus(&context, v1::GetStatusRequest{}, &status).ok());
+  EXPECT_LE(status.writer().max_queued(), 1u);
+  EXPECT_EQ(status.writer().queued(), 0u);
+  // All but the two jobs' QUEUED and RUNNING went through the writer.
+  EXPECT_EQ(status.writer().committed(), WatchAll(a).size() + WatchAll(b).size() - 4);
+  EXPECT_GE(status.writer().batches(), 1u);
+}
+
 // The CLI's profile commands against the daemon: upload a file, list it, use it in a case, delete.
 TEST_F(JobsTest, CliProfilesUploadListDelete) {
   TempDir tmp;
