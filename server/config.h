@@ -23,6 +23,8 @@ struct DaemonConfig {
   size_t max_message_bytes = 16 << 20;
   // The writer of running jobs' events: events queued at most (storage/event_writer.h).
   size_t writer_max_queued_events = 1024;
+  // Wall-clock seconds between checkpoints of a running job's engine (0: every progress report).
+  double checkpoint_interval_s = 10;
   // TLS: the server's certificate chain and key (PEM files); with a client CA, clients must
   // present a certificate it signed. Empty: plaintext.
   std::filesystem::path tls_cert;

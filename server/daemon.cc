@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <thread>
 
@@ -39,6 +40,8 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
   job_options.max_simulated_time_s = config.max_simulated_time_s;
   job_options.max_message_bytes = config.max_message_bytes;
   job_options.writer.max_events = config.writer_max_queued_events;
+  job_options.checkpoint_interval =
+      std::chrono::milliseconds(std::llround(config.checkpoint_interval_s * 1000));
   job_options.slurm = config.slurm;
   job_options.slurm_max_attempts = config.slurm_max_attempts;
   if (job_options.slurm.work_dir.empty()) job_options.slurm.work_dir = config.data_dir / "slurm";

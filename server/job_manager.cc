@@ -331,7 +331,19 @@ void JobManager::Write(std::vector<storage::EventWriter::Item>* batch) {
   std::lock_guard lock(mu_);
   const storage::Status s =
       db_->Transaction("writing " + std::to_string(batch->size()) + " events of running jobs", [&] {
-        for (const auto& item : *batch) IngestLocked(item.job_id, item.event);
+        for (const auto& item : *batch) {
+          if (!item.checkpoint) {
+            IngestLocked(item.job_id, item.event);
+            continue;
+          }
+          // Behind every event before it: a resumed run makes none of those again.
+          if (storage::Status c = storage::CheckpointStore(db_).Put(
+                  item.job_id, last_seq_[item.job_id], item.checkpoint->simulated_time_s(),
+                  item.checkpoint->SerializeAsString());
+              !c.ok()) {
+            return c;
+          }
+        }
         return storage::Status::Ok();
       });
   // Lost events of a job that has not ended are made again by its replay at the next start.
@@ -374,6 +386,7 @@ void JobManager::IngestLocked(const std::string& id, const v1::JobEvent& e) {
         cancel_requested_.erase(id);
         handed_.erase(id);
         ended_in_slurm_.erase(id);
+        storage::CheckpointStore(db_).Delete(id);  // ended: nothing to resume
       }
       spdlog::info("job {} {}{}", id, storage::JobStateName(state),
                    e.state().reason().empty() ? "" : ": " + e.state().reason());
@@ -413,6 +426,8 @@ void JobManager::RunLocal(const std::string& id) {
   v1::Job job;
   simulation::Case c;
   std::uint64_t stored = 0;  // run_index of the last event a replay reproduces and does not store
+  std::optional<v1::EngineCheckpoint> resume;  // a replay's checkpoint, when it has one
+  simulation::Checkpoint scratch;              // to check that it fits the case
   bool replay = false;
   // Runnable: queued, or interrupted and to be replayed.
   auto runnable = [&] {
@@ -434,28 +449,62 @@ void JobManager::RunLocal(const std::string& id) {
     if (!storage::JobStore(db_).Get(id, &job).ok() || !runnable()) return;
     if (cancel_requested_.count(id) != 0) return;
     if (invalid) return ChangeState(id, v1::JOB_STATE_FAILED, *invalid);
-    ChangeState(id, v1::JOB_STATE_RUNNING,
-                replay ? "resumed after the daemon stopped: replaying the run from its start, "
-                         "skipping its first " +
-                             std::to_string(stored) + " progress, snapshot and history events"
-                       : "");
+    std::string how;
+    if (replay) {
+      v1::EngineCheckpoint cp;
+      std::uint64_t seq = 0;
+      double t = 0;
+      std::string state;
+      if (storage::CheckpointStore(db_).Get(id, &seq, &t, &state).ok() &&
+          cp.ParseFromString(state) && CheckpointFromProto(cp, c, &scratch)) {
+        resume = std::move(cp);
+        char text[160];
+        std::snprintf(text, sizeof text,
+                      "resumed after the daemon stopped: going on from its checkpoint at t = "
+                      "%.3f s",
+                      t);
+        how = text;
+      } else {
+        how =
+            "resumed after the daemon stopped: replaying the run from its start, skipping its "
+            "first " +
+            std::to_string(stored) + " progress, snapshot and history events";
+      }
+    }
+    ChangeState(id, v1::JOB_STATE_RUNNING, how);
   }
+  // Stopped by the daemon's shutdown: the run's events go on being stored up to its next
+  // progress report, where it stops with a checkpoint.
+  bool shutting_down = false;
+  JobCheckpoints checkpoints;
+  if (resume) checkpoints.resume = &*resume;
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  checkpoints.due = [&] {
+    const auto now = std::chrono::steady_clock::now();
+    if (!shutting_down && now - last_checkpoint < options_.checkpoint_interval) return false;
+    last_checkpoint = now;
+    return true;
+  };
+  checkpoints.save = [&](v1::EngineCheckpoint cp) {
+    writer_->Append(id, std::make_shared<const v1::EngineCheckpoint>(std::move(cp)));
+  };
   std::uint64_t interrupts = interrupts_.load();
-  const JobRunOutcome outcome = RunJob(c, [&](v1::JobEvent e) {
+  auto sink = [&](v1::JobEvent e) {
     if (interrupts_.load() != interrupts) {
       std::lock_guard lock(mu_);
       interrupts = interrupts_.load();
-      if (stopping_ || cancel_requested_.count(id) != 0) return false;
+      if (cancel_requested_.count(id) != 0) return false;
+      shutting_down = stopping_;
     }
-    if (e.run_index() <= stored) return true;  // stored before the interruption
-    writer_->Append(id, std::move(e));
-    return true;
-  });
+    if (e.run_index() > stored) writer_->Append(id, std::move(e));  // else stored before
+    return !shutting_down;
+  };
+  const JobRunOutcome outcome = RunJob(c, sink, checkpoints);
   {
     std::lock_guard lock(mu_);
     if (outcome.cancelled && stopping_ && cancel_requested_.count(id) == 0) {
       // Interrupted by the daemon's shutdown, not by a user: the job stays RUNNING in the
-      // database and the next start replays it, as after a crash.
+      // database and the next start goes on from its last checkpoint, as after a crash.
       spdlog::info("job {} interrupted by shutdown", id);
       return;
     }

@@ -46,6 +46,9 @@ struct JobManagerOptions {
   int slurm_max_attempts = 1;
   // The bound of the writer of local runs' events, and its policy when full: event_writer.h.
   storage::EventWriterOptions writer;
+  // Wall-clock time between two checkpoints of a local run's engine (0: at every progress
+  // report); a run resumed after a crash goes on from its last one.
+  std::chrono::milliseconds checkpoint_interval{10000};
 };
 
 class JobManager {

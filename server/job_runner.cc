@@ -7,7 +7,113 @@
 
 namespace wheelwear::server {
 
-JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& run_sink) {
+namespace {
+
+template <typename Field>
+std::vector<double> Vec(const Field& f) {
+  return {f.begin(), f.end()};
+}
+
+template <typename Field>
+void Set(Field* f, const std::vector<double>& v) {
+  f->Assign(v.begin(), v.end());
+}
+
+}  // namespace
+
+v1::EngineCheckpoint CheckpointToProto(const simulation::Checkpoint& cp) {
+  v1::EngineCheckpoint p;
+  p.set_steps(cp.steps);
+  const vehicle::DynamicsRun::Saved& d = cp.dynamics;
+  p.mutable_x()->Assign(d.x.begin(), d.x.end());
+  p.set_flange_front_steps(d.flange_front);
+  p.set_flange_rear_steps(d.flange_rear);
+  p.set_slider_angle_rad(d.slider_angle_rad);
+  p.set_max_abs_lateral_front_m(d.summary.max_abs_lateral_front_m);
+  p.set_max_abs_lateral_rear_m(d.summary.max_abs_lateral_rear_m);
+  p.set_flange_contact_time_fraction_front(d.summary.flange_contact_time_fraction_front);
+  p.set_flange_contact_time_fraction_rear(d.summary.flange_contact_time_fraction_rear);
+  p.set_observed_steps(d.summary.steps);
+  p.set_simulated_time_s(d.summary.simulated_time_s);
+  p.set_distance_m(d.summary.distance_m);
+  Set(p.mutable_history_values(), d.history_values);
+  if (!cp.wear) return p;
+  for (int w = 0; w < 4; ++w) {
+    const wear::WheelWear::State& s = cp.wheels[w];
+    auto* pw = p.add_wheels();
+    Set(pw->mutable_y_m(), s.profile.y_m);
+    Set(pw->mutable_z_m(), s.profile.z_m);
+    Set(pw->mutable_volume_m3(), s.volume_m3);
+    pw->set_pending_volume_m3(s.pending_volume_m3);
+    pw->set_work_j(s.work_j);
+    pw->set_removed_m3(s.removed_m3);
+    pw->set_last_measured_m3(s.last_measured_m3);
+    pw->set_changes(s.changes);
+    pw->set_sliding_distance_m(cp.sliding_distance_m[w]);
+  }
+  for (const auto& wheelset : cp.table_wheels) {
+    for (const profile::Profile& side : wheelset) {
+      auto* t = p.add_table_wheels();
+      Set(t->mutable_y_m(), side.y_m);
+      Set(t->mutable_z_m(), side.z_m);
+    }
+  }
+  p.add_rebuilt_s(cp.rebuilt_s[0]);
+  p.add_rebuilt_s(cp.rebuilt_s[1]);
+  p.set_stale(static_cast<std::uint32_t>(cp.stale));
+  return p;
+}
+
+bool CheckpointFromProto(const v1::EngineCheckpoint& p, const simulation::Case& c,
+                         simulation::Checkpoint* cp) {
+  vehicle::DynamicsRun::Saved& d = cp->dynamics;
+  if (p.x_size() != static_cast<int>(d.x.size())) return false;
+  cp->steps = p.steps();
+  std::copy(p.x().begin(), p.x().end(), d.x.begin());
+  d.step = p.steps();
+  d.flange_front = p.flange_front_steps();
+  d.flange_rear = p.flange_rear_steps();
+  d.slider_angle_rad = p.slider_angle_rad();
+  d.summary.max_abs_lateral_front_m = p.max_abs_lateral_front_m();
+  d.summary.max_abs_lateral_rear_m = p.max_abs_lateral_rear_m();
+  d.summary.flange_contact_time_fraction_front = p.flange_contact_time_fraction_front();
+  d.summary.flange_contact_time_fraction_rear = p.flange_contact_time_fraction_rear();
+  d.summary.steps = p.observed_steps();
+  d.summary.simulated_time_s = p.simulated_time_s();
+  d.summary.distance_m = p.distance_m();
+  d.history_values = Vec(p.history_values());
+  cp->wear = p.wheels_size() > 0;
+  if (cp->wear == c.dynamics_only) return false;
+  if (!cp->wear) return true;
+  if (p.wheels_size() != 4 || p.table_wheels_size() != 4 || p.rebuilt_s_size() != 2) return false;
+  for (int w = 0; w < 4; ++w) {
+    const auto& pw = p.wheels(w);
+    wear::WheelWear::State& s = cp->wheels[w];
+    s.profile = c.wheel;  // name, kind and source; the points are the worn ones
+    s.profile.y_m = Vec(pw.y_m());
+    s.profile.z_m = Vec(pw.z_m());
+    s.volume_m3 = Vec(pw.volume_m3());
+    s.pending_volume_m3 = pw.pending_volume_m3();
+    s.work_j = pw.work_j();
+    s.removed_m3 = pw.removed_m3();
+    s.last_measured_m3 = pw.last_measured_m3();
+    s.changes = pw.changes();
+    cp->sliding_distance_m[w] = pw.sliding_distance_m();
+    const auto& t = p.table_wheels(w);
+    profile::Profile& table = cp->table_wheels[w / 2][w % 2];
+    table = c.wheel;
+    table.y_m = Vec(t.y_m());
+    table.z_m = Vec(t.z_m());
+    if (table.y_m.empty()) table = profile::Profile{};
+  }
+  cp->rebuilt_s[0] = p.rebuilt_s(0);
+  cp->rebuilt_s[1] = p.rebuilt_s(1);
+  cp->stale = static_cast<int>(p.stale());
+  return true;
+}
+
+JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& run_sink,
+                     const JobCheckpoints& checkpoints) {
   const auto start = std::chrono::steady_clock::now();
   std::uint64_t run_index = 0;
   auto sink = [&](v1::JobEvent e) {
@@ -48,7 +154,25 @@ JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& run_sink) {
     for (double z : s.profile.z_m) ps->add_z_m(z);
     if (!sink(std::move(e))) stopped_by_sink = true;
   };
-  const simulation::CaseResult r = simulation::RunCase(c, progress, 0.5, snapshot);
+  simulation::Checkpointing engine;
+  simulation::Checkpoint resume;
+  if (checkpoints.resume != nullptr && CheckpointFromProto(*checkpoints.resume, c, &resume)) {
+    engine.resume = &resume;
+    run_index = checkpoints.resume->run_index();
+    reported_t = checkpoints.resume->simulated_time_s();
+    if (resume.wear) {
+      for (int w = 0; w < 4; ++w) changes[w] = static_cast<std::uint32_t>(resume.wheels[w].changes);
+    }
+  }
+  if (checkpoints.due && checkpoints.save) {
+    engine.due = [&](double) { return checkpoints.due(); };
+    engine.save = [&](const simulation::Checkpoint& cp) {
+      v1::EngineCheckpoint p = CheckpointToProto(cp);
+      p.set_run_index(run_index);
+      checkpoints.save(std::move(p));
+    };
+  }
+  const simulation::CaseResult r = simulation::RunCase(c, progress, 0.5, snapshot, engine);
 
   JobRunOutcome out;
   out.cancelled = stopped_by_sink || r.reason == "cancelled";

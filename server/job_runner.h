@@ -16,7 +16,7 @@ namespace wheelwear::server {
 inline constexpr size_t kHistoryChunkRows = 500;
 
 // Receives progress, snapshot and history events as the run makes them, each with its run_index;
-// returning false stops the run (it then ends as cancelled).
+// returning false stops the run at its next progress report (it then ends as cancelled).
 using JobEventSink = std::function<bool(wheelwear::v1::JobEvent event)>;
 
 struct JobRunOutcome {
@@ -25,7 +25,23 @@ struct JobRunOutcome {
   std::vector<wheelwear::v1::JobEvent> final_events;
 };
 
-JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& sink);
+// Checkpoints of a run: `due` is asked after each progress report (also after the one the sink
+// refused, which stops the run), `save` gets the state with the run_index of the last event
+// before it; `resume` goes on from a stored one.
+struct JobCheckpoints {
+  std::function<bool()> due;
+  std::function<void(wheelwear::v1::EngineCheckpoint)> save;
+  const wheelwear::v1::EngineCheckpoint* resume = nullptr;
+};
+
+JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& sink,
+                     const JobCheckpoints& checkpoints = {});
+
+// The engine's checkpoint as stored, and back (for the case it was taken of; false when it does
+// not fit that case).
+wheelwear::v1::EngineCheckpoint CheckpointToProto(const simulation::Checkpoint& cp);
+bool CheckpointFromProto(const wheelwear::v1::EngineCheckpoint& proto, const simulation::Case& c,
+                         simulation::Checkpoint* cp);
 
 // The job state a final event list ends in.
 wheelwear::v1::JobState FinalState(const JobRunOutcome& outcome);

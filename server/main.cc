@@ -72,6 +72,11 @@ int main(int argc, char** argv) {
                  "coalesced and runs wait for room (docs/operations.md)")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
+  app.add_option("--checkpoint-interval-s", config.checkpoint_interval_s,
+                 "seconds of wall-clock time between checkpoints of a running job, from which it "
+                 "goes on after a crash; 0: at every progress report")
+      ->check(CLI::Range(0.0, 86400.0))
+      ->capture_default_str();
   app.add_option("--max-sweep-jobs", config.max_sweep_jobs, "combinations of one sweep at most")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();

@@ -7,28 +7,45 @@ EventWriter::EventWriter(Commit commit, EventWriterOptions options)
 
 EventWriter::~EventWriter() { Stop(); }
 
+size_t EventWriter::Bytes(const Item& item) {
+  return item.checkpoint ? item.checkpoint->ByteSizeLong() : item.event.ByteSizeLong();
+}
+
 std::uint64_t EventWriter::Append(std::string job_id, v1::JobEvent event) {
-  const size_t bytes = event.ByteSizeLong();
+  Item item{std::move(job_id), std::move(event), nullptr, 0};
+  const size_t bytes = Bytes(item);
+  return Add(std::move(item), bytes);
+}
+
+std::uint64_t EventWriter::Append(std::string job_id,
+                                  std::shared_ptr<const v1::EngineCheckpoint> checkpoint) {
+  Item item{std::move(job_id), {}, std::move(checkpoint), 0};
+  const size_t bytes = Bytes(item);
+  return Add(std::move(item), bytes);
+}
+
+std::uint64_t EventWriter::Add(Item item, size_t bytes) {
   std::unique_lock lock(mu_);
   ++stats_.appended;
   if (stopped_) {
-    std::vector<Item> batch{{std::move(job_id), std::move(event), next_ticket_++}};
-    const std::uint64_t ticket = batch.back().ticket;
+    item.ticket = next_ticket_++;
+    std::vector<Item> batch;
+    batch.push_back(std::move(item));
     lock.unlock();
     commit_(&batch);
-    return ticket;
+    return batch.back().ticket;
   }
-  // An event bigger than the whole bound goes alone rather than never.
+  // An item bigger than the whole bound goes alone rather than never.
   auto room = [&] {
     return queue_.empty() ||
            (queue_.size() < options_.max_events && queued_bytes_ + bytes <= options_.max_bytes);
   };
-  if (!room() && event.has_progress()) {
+  if (!room() && item.event.has_progress()) {
     for (auto it = queue_.rbegin(); it != queue_.rend(); ++it) {
-      if (it->job_id != job_id) continue;
+      if (it->job_id != item.job_id) continue;
       if (!it->event.has_progress()) break;  // a snapshot or more follows: keep the order
-      queued_bytes_ = queued_bytes_ - it->event.ByteSizeLong() + bytes;
-      it->event = std::move(event);
+      queued_bytes_ = queued_bytes_ - Bytes(*it) + bytes;
+      it->event = std::move(item.event);
       ++stats_.coalesced;
       return it->ticket;
     }
@@ -39,8 +56,9 @@ std::uint64_t EventWriter::Append(std::string job_id, v1::JobEvent event) {
     stats_.waited_s +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
-  const std::uint64_t ticket = next_ticket_++;
-  queue_.push_back({std::move(job_id), std::move(event), ticket});
+  item.ticket = next_ticket_++;
+  const std::uint64_t ticket = item.ticket;
+  queue_.push_back(std::move(item));
   queued_bytes_ += bytes;
   stats_.max_queued = std::max(stats_.max_queued, queue_.size());
   work_cv_.notify_one();
@@ -63,7 +81,7 @@ void EventWriter::Run() {
     }
     std::vector<Item> batch;
     while (!queue_.empty() && batch.size() < options_.max_batch_events) {
-      queued_bytes_ -= queue_.front().event.ByteSizeLong();
+      queued_bytes_ -= Bytes(queue_.front());
       batch.push_back(std::move(queue_.front()));
       queue_.pop_front();
     }

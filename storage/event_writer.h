@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -47,7 +48,8 @@ class EventWriter {
  public:
   struct Item {
     std::string job_id;
-    wheelwear::v1::JobEvent event;
+    wheelwear::v1::JobEvent event;  // unless it is a checkpoint
+    std::shared_ptr<const wheelwear::v1::EngineCheckpoint> checkpoint;
     std::uint64_t ticket = 0;  // the order of appending, from 1
   };
   // Writes one batch (in queue order); called on the writer's thread, one batch at a time.
@@ -61,6 +63,9 @@ class EventWriter {
   // Queues one event of `job_id`, waiting for room when the queue is full (see above). Returns
   // its ticket for WaitCommitted (a coalesced event shares the ticket of the one it replaced).
   std::uint64_t Append(std::string job_id, wheelwear::v1::JobEvent event);
+  // Queues a checkpoint of the job's engine, behind its events so far.
+  std::uint64_t Append(std::string job_id,
+                       std::shared_ptr<const wheelwear::v1::EngineCheckpoint> checkpoint);
   // Returns once every event with a ticket up to `ticket` has been through commit.
   void WaitCommitted(std::uint64_t ticket);
   // Commits what is queued and stops the thread; later Appends are committed on the caller's
@@ -70,6 +75,8 @@ class EventWriter {
 
  private:
   void Run();
+  std::uint64_t Add(Item item, size_t bytes);
+  static size_t Bytes(const Item& item);
 
   Commit commit_;
   EventWriterOptions options_;

@@ -446,6 +446,12 @@ Status CheckpointStore::Put(const std::string& job_id, std::uint64_t last_seq, d
   return st.Run("checkpointing " + job_id);
 }
 
+Status CheckpointStore::Delete(const std::string& job_id) {
+  Statement st(db_->handle(), "DELETE FROM checkpoints WHERE job_id = ?");
+  st.Bind(1, job_id);
+  return st.Run("deleting the checkpoint of " + job_id);
+}
+
 Status CheckpointStore::Get(const std::string& job_id, std::uint64_t* last_seq, double* t,
                             std::string* state) {
   Statement st(db_->handle(),

@@ -107,6 +107,8 @@ class CheckpointStore {
   // kNotFound when the job has none.
   Status Get(const std::string& job_id, std::uint64_t* last_seq, double* simulated_time_s,
              std::string* state);
+  // Removes the job's checkpoint, if it has one.
+  Status Delete(const std::string& job_id);
 
  private:
   Database* db_;

@@ -12,8 +12,9 @@ namespace {
 // The wear process of section 5.1 (Fig. 33) around the dynamics of every accepted step.
 class WearProcess {
  public:
+  // From the new profiles, or from a checkpoint's state (no snapshot of the new ones then).
   WearProcess(const Case& c, geometry::WheelsetGeometry* front, geometry::WheelsetGeometry* rear,
-              CaseResult* result, const SnapshotCallback& callback)
+              CaseResult* result, const SnapshotCallback& callback, const Checkpoint* resume)
       : c_(c),
         geometry_{front, rear},
         fastsim_(c.wear_grid_nx, c.wear_grid_ny),
@@ -22,7 +23,21 @@ class WearProcess {
         callback_(callback) {
     for (int w = 0; w < 4; ++w) {
       wheels_[w] = std::make_unique<wear::WheelWear>(c.wheel, c.wear, c.geometry.smoothing);
-      Snapshot(w, 0, 0.0, 0.0);
+      if (resume == nullptr) {
+        Snapshot(w, 0, 0.0, 0.0);
+      } else {
+        wheels_[w]->Restore(resume->wheels[w]);
+        result_->wheels[w].sliding_distance_m = resume->sliding_distance_m[w];
+      }
+    }
+  }
+
+  const profile::Profile& profile(int w) const { return wheels_[w]->profile(); }
+  void Save(Checkpoint* cp) const {
+    cp->wear = true;
+    for (int w = 0; w < 4; ++w) {
+      cp->wheels[w] = wheels_[w]->state();
+      cp->sliding_distance_m[w] = result_->wheels[w].sliding_distance_m;
     }
   }
 
@@ -108,11 +123,23 @@ class WearProcess {
 }  // namespace
 
 CaseResult RunCase(const Case& c, const ProgressCallback& progress, double progress_interval_s,
-                   const SnapshotCallback& snapshot) {
+                   const SnapshotCallback& snapshot, const Checkpointing& checkpointing) {
+  const Checkpoint* resume = checkpointing.resume;
   geometry::GeometryOptions options = c.geometry;
   options.flange_onsets = false;  // informational only; not needed to run
   geometry::WheelsetGeometry front(c.wheel, c.wheel, c.rail, c.rail, c.track, options);
   geometry::WheelsetGeometry rear(c.wheel, c.wheel, c.rail, c.rail, c.track, options);
+  geometry::WheelsetGeometry* geometry[2] = {&front, &rear};
+  // Resumed: each table is built again from the profiles it was built from.
+  if (resume != nullptr && resume->wear) {
+    for (int w = 0; w < 2; ++w) {
+      for (int side = 0; side < 2; ++side) {
+        if (!resume->table_wheels[w][side].y_m.empty()) {
+          geometry[w]->SetWheel(side == 0, resume->table_wheels[w][side]);
+        }
+      }
+    }
+  }
   geometry::ContactTable tables[2] = {front.CalcTable(), rear.CalcTable()};
   // The alignment covers both wheelsets' positions over the whole run.
   const double l = c.vehicle.parameters.half_wheelbase_m;
@@ -122,13 +149,35 @@ CaseResult RunCase(const Case& c, const ProgressCallback& progress, double progr
   vehicle::DynamicsRun run(&model, c.dynamics);
   CaseResult result;
   std::unique_ptr<WearProcess> wear;
-  if (!c.dynamics_only) wear = std::make_unique<WearProcess>(c, &front, &rear, &result, snapshot);
+  if (!c.dynamics_only) {
+    wear = std::make_unique<WearProcess>(c, &front, &rear, &result, snapshot,
+                                         resume != nullptr && resume->wear ? resume : nullptr);
+  }
   const long every = std::max(1L, std::lround(progress_interval_s / c.dynamics.time_step_s));
+  const bool saving = checkpointing.due && checkpointing.save;
   const double ds = c.vehicle.speed_m_per_s * c.dynamics.time_step_s;
   long steps = 0;
   bool cancelled = false;
   int stale = 0;                       // wheelsets whose profiles changed since their table
   double rebuilt[2] = {-1e30, -1e30};  // when each table was last rebuilt
+  // The wheel profiles of each table, kept only to save them.
+  profile::Profile table_wheels[2][2];
+  if (resume != nullptr) {
+    steps = resume->steps;
+    if (wear && resume->wear) {
+      stale = resume->stale;
+      for (int w = 0; w < 2; ++w) {
+        rebuilt[w] = resume->rebuilt_s[w];
+        for (int side = 0; side < 2; ++side) table_wheels[w][side] = resume->table_wheels[w][side];
+        // Profiles changed since the table: the geometry has them for the next rebuild.
+        if ((stale & (1 << w)) != 0) {
+          geometry[w]->SetWheel(true, wear->profile(2 * w));
+          geometry[w]->SetWheel(false, wear->profile(2 * w + 1));
+        }
+      }
+    }
+    run.Resume(resume->dynamics);
+  }
   while (!run.done()) {
     run.Step();
     if (wear) {
@@ -141,21 +190,41 @@ CaseResult RunCase(const Case& c, const ProgressCallback& progress, double progr
             run.time() - rebuilt[w] < c.geometry_refresh_interval_s - 1e-12) {
           continue;
         }
-        tables[w] = (w == 0 ? front : rear).CalcTable();
+        tables[w] = geometry[w]->CalcTable();
         rebuilt[w] = run.time();
         stale &= ~(1 << w);
         refreshed = true;
+        if (saving) {
+          table_wheels[w][0] = wear->profile(2 * w);
+          table_wheels[w][1] = wear->profile(2 * w + 1);
+        }
       }
       if (refreshed) {
         model.SetTables(&tables[0], &tables[1]);
         run.Refresh();
       }
     }
-    if (progress && ++steps % every == 0 &&
+    ++steps;
+    if (progress && steps % every == 0 &&
         !progress(run.time(), run.time() / c.dynamics.simulated_time_s)) {
       cancelled = true;
-      break;
     }
+    // Also when cancelled: a run stopped by its owner's shutdown goes on from here later.
+    if (saving && steps % every == 0 && !run.done() && checkpointing.due(run.time())) {
+      Checkpoint cp;
+      cp.steps = steps;
+      cp.dynamics = run.Save();
+      if (wear) {
+        wear->Save(&cp);
+        cp.stale = stale;
+        for (int w = 0; w < 2; ++w) {
+          cp.rebuilt_s[w] = rebuilt[w];
+          for (int side = 0; side < 2; ++side) cp.table_wheels[w][side] = table_wheels[w][side];
+        }
+      }
+      checkpointing.save(cp);
+    }
+    if (cancelled) break;
   }
   result.summary = run.summary();
   result.history = run.history();

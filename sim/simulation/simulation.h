@@ -62,6 +62,34 @@ struct CaseResult {
   std::vector<ProfileSnapshot> snapshots;  // every profile of every wheel, in order
 };
 
+// The state of a run at the end of one accepted step, from which RunCase goes on exactly as the
+// run it was taken from would have (the daemon's checkpoints: resuming after a crash without
+// computing again what was computed).
+struct Checkpoint {
+  long steps = 0;  // accepted steps
+  vehicle::DynamicsRun::Saved dynamics;
+  bool wear = false;  // the rest is for wear runs
+  wear::WheelWear::State wheels[4];
+  double sliding_distance_m[4] = {0, 0, 0, 0};
+  // The wheel profiles (left, right) each wheelset's contact table was built from, when, and the
+  // wheelsets whose profiles changed since (bit 0 front, bit 1 rear).
+  profile::Profile table_wheels[2][2];
+  double rebuilt_s[2] = {-1e30, -1e30};
+  int stale = 0;
+};
+
+using CheckpointCallback = std::function<void(const Checkpoint&)>;
+
+struct Checkpointing {
+  // Asked after each progress report (with the simulated time) whether to save one now, also
+  // after the report that cancelled the run.
+  std::function<bool(double simulated_time_s)> due;
+  CheckpointCallback save;
+  // Goes on from this checkpoint of the same case instead of starting at rest; snapshots and
+  // progress before it are not made again (CaseResult::snapshots holds only the later ones).
+  const Checkpoint* resume = nullptr;
+};
+
 // Called every `progress_interval_s` of simulated time with the fraction done; returning false
 // cancels the run (it then stops with reason "cancelled").
 using ProgressCallback = std::function<bool(double simulated_time_s, double fraction)>;
@@ -69,7 +97,9 @@ using ProgressCallback = std::function<bool(double simulated_time_s, double frac
 // Called for each profile snapshot as it is taken (the daemon streams them).
 using SnapshotCallback = std::function<void(const ProfileSnapshot&)>;
 
+// Checkpoints are saved right after progress reports, when `checkpointing.due` says so.
 CaseResult RunCase(const Case& c, const ProgressCallback& progress = {},
-                   double progress_interval_s = 0.5, const SnapshotCallback& snapshot = {});
+                   double progress_interval_s = 0.5, const SnapshotCallback& snapshot = {},
+                   const Checkpointing& checkpointing = {});
 
 }  // namespace wheelwear::simulation

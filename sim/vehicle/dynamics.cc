@@ -93,6 +93,25 @@ void DynamicsRun::SetInitialState(const State& x) {
   Refresh();
 }
 
+DynamicsRun::Saved DynamicsRun::Save() const {
+  return {x_,       step_,          flange_front_, flange_rear_, model_->slider_angle_rad(),
+          summary_, history_.values};
+}
+
+void DynamicsRun::Resume(const Saved& saved) {
+  x_ = saved.x;
+  step_ = saved.step;
+  t_ = static_cast<double>(step_) * options_.time_step_s;
+  flange_front_ = saved.flange_front;
+  flange_rear_ = saved.flange_rear;
+  model_->set_slider_angle_rad(saved.slider_angle_rad);
+  summary_ = saved.summary;
+  history_.values = saved.history_values;
+  // The step was observed before it was saved: only the derivative and the snapshot are made
+  // again, from the same state and tables.
+  model_->Derivative(x_, t_, &dxdt_, &snapshot_);
+}
+
 void DynamicsRun::Refresh() {
   model_->Derivative(x_, t_, &dxdt_, &snapshot_);
   Observe();

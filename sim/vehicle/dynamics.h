@@ -66,6 +66,19 @@ class DynamicsRun {
   const DynamicsSummary& summary() const { return summary_; }
   // Recompute the snapshot after the model's tables changed (a profile update).
   void Refresh();
+  // What changes as the run goes on (with the model's slider): saved in a checkpoint and resumed
+  // by a run of the same model and options, it goes on exactly as the original would.
+  struct Saved {
+    State x{};
+    long step = 0;
+    long flange_front = 0, flange_rear = 0;
+    double slider_angle_rad = 0;
+    DynamicsSummary summary;
+    std::vector<double> history_values;
+  };
+  Saved Save() const;
+  // Before the first Step(), with the model's tables as they were when `saved` was taken.
+  void Resume(const Saved& saved);
   // Whether to stop at conformal contact (the wear process does; default true).
   void set_stop_on_conformal(bool stop) { stop_on_conformal_ = stop; }
 

@@ -26,6 +26,24 @@ WheelWear::WheelWear(const profile::Profile& new_profile, const WearLaw& law,
   volume_.assign(s.grid_z().size(), 0.0);
 }
 
+WheelWear::State WheelWear::state() const {
+  return {profile_, volume_, pending_volume_m3_, work_j_, removed_m3_, last_measured_m3_, changes_};
+}
+
+bool WheelWear::Restore(const State& s) {
+  if (s.volume_m3.size() != volume_.size() || s.profile.y_m.size() != s.profile.z_m.size()) {
+    return false;
+  }
+  profile_ = s.profile;
+  volume_ = s.volume_m3;
+  pending_volume_m3_ = s.pending_volume_m3;
+  work_j_ = s.work_j;
+  removed_m3_ = s.removed_m3;
+  last_measured_m3_ = s.last_measured_m3;
+  changes_ = s.changes;
+  return true;
+}
+
 void WheelWear::Accumulate(double wheel_y, double delta, bool mirror,
                            const std::vector<double>& strip_y,
                            const std::vector<double>& strip_work, double ds) {

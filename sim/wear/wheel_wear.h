@@ -55,6 +55,21 @@ class WheelWear {
   // Volume removed by the last update, measured from the profiles (for the conservation check).
   double last_measured_removal_m3() const { return last_measured_m3_; }
 
+  // What changes as the wear goes on: saved in a checkpoint, restored into a WheelWear made from
+  // the same new profile and law, it goes on exactly as the original would.
+  struct State {
+    profile::Profile profile;
+    std::vector<double> volume_m3;  // pending, per element
+    double pending_volume_m3 = 0;
+    double work_j = 0;
+    double removed_m3 = 0;
+    double last_measured_m3 = 0;
+    int changes = 0;
+  };
+  State state() const;
+  // False (and nothing changed) when `s` does not fit this wheel's grid.
+  bool Restore(const State& s);
+
  private:
   WearLaw law_;
   profile::SmoothingOptions smoothing_;

@@ -68,6 +68,60 @@ class JobsTest : public ::testing::Test {
     return events;
   }
 
+  v1::Result ResultOf(const std::string& job_id) {
+    grpc::ClientContext context;
+    v1::GetResultRequest r;
+    r.set_job_id(job_id);
+    v1::Result result;
+    EXPECT_TRUE(stub_->GetResult(&context, r, &result).ok());
+    return result;
+  }
+
+  // Waits until the job has made `n` progress reports since it last became RUNNING (the stored
+  // events come first), then stops the daemon with `signal`.
+  void StopAfterProgress(const std::string& job_id, int n, int signal) {
+    grpc::ClientContext context;
+    v1::WatchJobRequest request;
+    request.set_job_id(job_id);
+    auto reader = stub_->WatchJob(&context, request);
+    v1::JobEvent e;
+    int progress = 0;
+    while (progress < n && reader->Read(&e)) {
+      if (e.has_state() && e.state().state() == v1::JOB_STATE_RUNNING) progress = 0;
+      progress += e.has_progress() ? 1 : 0;
+    }
+    ASSERT_EQ(progress, n) << "the job ended first";
+    context.TryCancel();
+    daemon_->Stop(signal, std::chrono::seconds(10));
+  }
+
+  // The events of a job that was interrupted and resumed, checked whole: seq from 1 without
+  // gaps, SUCCEEDED at the end, one result, and each profile's snapshot once (each wheel's new
+  // profile, then one per change). Returns the reasons of its resumptions.
+  std::vector<std::string> CheckResumedJob(const std::string& job_id) {
+    const auto events = WatchAll(job_id);
+    EXPECT_FALSE(events.empty());
+    if (events.empty()) return {};
+    EXPECT_EQ(events.back().state().state(), v1::JOB_STATE_SUCCEEDED);
+    std::vector<std::string> resumed;
+    int results = 0;
+    int snapshots = 0;
+    for (size_t i = 0; i < events.size(); ++i) {
+      EXPECT_EQ(events[i].seq(), i + 1);
+      results += events[i].has_result() ? 1 : 0;
+      snapshots += events[i].has_snapshot() ? 1 : 0;
+      if (events[i].has_state() && events[i].state().reason().find("resumed") == 0) {
+        resumed.push_back(events[i].state().reason());
+      }
+    }
+    EXPECT_EQ(results, 1);
+    int changes = 0;
+    const v1::Result result = ResultOf(job_id);
+    for (const auto& w : result.wheels()) changes += static_cast<int>(w.profile_changes());
+    EXPECT_EQ(snapshots, changes + 4);
+    return resumed;
+  }
+
   TempDir dir_;
   std::unique_ptr<DaemonProcess> daemon_;
   std::unique_ptr<v1::Wheelwear::Stub> stub_;
@@ -507,58 +561,69 @@ TEST_F(JobsTest, SurvivesKillNineMidJobWithTheResultOfAnUninterruptedRun) {
     spec.set_simulated_time_s(simulated_time_s);
     return Submit(spec).job_id();
   };
-  auto result_of = [&](const std::string& id) {
-    grpc::ClientContext context;
-    v1::GetResultRequest r;
-    r.set_job_id(id);
-    v1::Result result;
-    EXPECT_TRUE(stub_->GetResult(&context, r, &result).ok());
-    return result;
-  };
   const std::string long_job = submit(8);
   const std::string queued_job = submit(1);
-  {
-    // Wait for the long job's third progress report: it is running and has stored snapshots.
-    grpc::ClientContext context;
-    v1::WatchJobRequest request;
-    request.set_job_id(long_job);
-    auto reader = stub_->WatchJob(&context, request);
-    v1::JobEvent e;
-    int progress = 0;
-    while (progress < 3 && reader->Read(&e)) progress += e.has_progress() ? 1 : 0;
-    ASSERT_EQ(progress, 3);
-    context.TryCancel();
-  }
-  daemon_->Stop(SIGKILL, std::chrono::seconds(10));
+  // Killed at its third progress report: it is running and has stored snapshots, and no
+  // checkpoint yet (the first comes after 10 s).
+  StopAfterProgress(long_job, 3, SIGKILL);
   Start({"--workers", "1"});
-
-  const auto long_events = WatchAll(long_job);
-  ASSERT_FALSE(long_events.empty());
-  EXPECT_EQ(long_events.back().state().state(), v1::JOB_STATE_SUCCEEDED);
-  int results = 0;
-  int snapshots = 0;
-  bool resumed = false;
-  for (size_t i = 0; i < long_events.size(); ++i) {
-    EXPECT_EQ(long_events[i].seq(), i + 1);
-    results += long_events[i].has_result() ? 1 : 0;
-    snapshots += long_events[i].has_snapshot() ? 1 : 0;
-    resumed = resumed || (long_events[i].has_state() &&
-                          long_events[i].state().reason().find("resumed") != std::string::npos);
-  }
-  EXPECT_TRUE(resumed);
-  EXPECT_EQ(results, 1);
-  const v1::Result resumed_result = result_of(long_job);
-  int changes = 0;
-  for (const auto& w : resumed_result.wheels()) changes += static_cast<int>(w.profile_changes());
-  EXPECT_EQ(snapshots, changes + 4);  // each wheel's new profile, then one per change, once
+  const auto resumed = CheckResumedJob(long_job);
+  ASSERT_EQ(resumed.size(), 1u);
+  EXPECT_THAT(resumed[0], HasSubstr("replaying the run from its start"));
 
   // The same case run without interruption gives the same result, to the bit.
   const std::string again = submit(8);
   EXPECT_EQ(WatchAll(again).back().state().state(), v1::JOB_STATE_SUCCEEDED);
-  EXPECT_EQ(result_of(again).SerializeAsString(), resumed_result.SerializeAsString());
+  EXPECT_EQ(ResultOf(again).SerializeAsString(), ResultOf(long_job).SerializeAsString());
   const auto queued_events = WatchAll(queued_job);
   ASSERT_FALSE(queued_events.empty());
   EXPECT_EQ(queued_events.back().state().state(), v1::JOB_STATE_SUCCEEDED);
+}
+
+// With a checkpoint at every progress report, a job killed with -9 goes on from its last
+// checkpoint instead of its start, and one stopped by SIGTERM goes on from where it stopped; it
+// ends with exactly the result and the time history of an uninterrupted run, every event once.
+TEST_F(JobsTest, GoesOnFromItsCheckpointAfterKillNineAndAfterSigterm) {
+  ASSERT_EQ(daemon_->Stop(SIGTERM, std::chrono::seconds(10)), 0);
+  const std::vector<std::string> args = {"--workers", "1", "--checkpoint-interval-s", "0"};
+  Start(args);
+  v1::JobSpec spec = QuickstartSpec();
+  spec.set_simulated_time_s(8);
+  const std::string job = Submit(spec).job_id();
+  StopAfterProgress(job, 3, SIGKILL);
+  Start(args);
+  StopAfterProgress(job, 3, SIGTERM);
+  Start(args);
+  const auto resumed = CheckResumedJob(job);
+  ASSERT_EQ(resumed.size(), 2u);
+  for (const auto& reason : resumed) EXPECT_THAT(reason, HasSubstr("from its checkpoint at t = "));
+  // SIGTERM stopped the run at a progress report with a checkpoint: it went on from there.
+  double last_progress_s = -1;
+  for (const auto& e : WatchAll(job)) {
+    if (e.has_progress()) last_progress_s = e.progress().simulated_time_s();
+    if (e.has_state() && e.state().reason() == resumed[1]) break;
+  }
+  char at[64];
+  std::snprintf(at, sizeof at, "at t = %.3f s", last_progress_s);
+  EXPECT_THAT(resumed[1], HasSubstr(at));
+
+  auto history_of = [&](const std::string& id) {
+    grpc::ClientContext context;
+    v1::GetTimeHistoryRequest r;
+    r.set_job_id(id);
+    auto reader = stub_->GetTimeHistory(&context, r);
+    std::string all;
+    v1::HistoryChunk chunk;
+    while (reader->Read(&chunk)) all += chunk.SerializeAsString();
+    EXPECT_TRUE(reader->Finish().ok());
+    return all;
+  };
+  const std::string again = Submit(spec).job_id();
+  EXPECT_EQ(WatchAll(again).back().state().state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(ResultOf(again).SerializeAsString(), ResultOf(job).SerializeAsString());
+  const std::string history = history_of(job);
+  EXPECT_FALSE(history.empty());
+  EXPECT_EQ(history_of(again), history);
 }
 
 // With room for one event in the writer's queue, the runs outpace it: progress may be coalesced,
@@ -568,12 +633,7 @@ TEST_F(JobsTest, AWriterQueueOfOneEventLosesNothingButProgress) {
   const v1::JobSpec spec = QuickstartSpec();
   auto finished_result = [&](const std::string& id, std::vector<v1::JobEvent>* events) {
     *events = WatchAll(id);
-    grpc::ClientContext context;
-    v1::GetResultRequest r;
-    r.set_job_id(id);
-    v1::Result result;
-    EXPECT_TRUE(stub_->GetResult(&context, r, &result).ok());
-    return result;
+    return ResultOf(id);
   };
   std::vector<v1::JobEvent> reference_events;
   const v1::Result reference = finished_result(Submit(spec).job_id(), &reference_events);

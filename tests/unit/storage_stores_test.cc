@@ -178,6 +178,14 @@ TEST_F(Stores, EventsSnapshotsResultsCheckpointsAndCascade) {
   EXPECT_EQ(seq, 10u);
   EXPECT_DOUBLE_EQ(t, 4.5);
   EXPECT_EQ(state.size(), 4u);
+  // A newer one replaces it; deleting it leaves the job.
+  ASSERT_TRUE(checkpoints.Put("j1", 12, 5.0, "newer").ok());
+  ASSERT_TRUE(checkpoints.Get("j1", &seq, &t, &state).ok());
+  EXPECT_EQ(seq, 12u);
+  EXPECT_EQ(state, "newer");
+  ASSERT_TRUE(checkpoints.Delete("j1").ok());
+  EXPECT_EQ(checkpoints.Get("j1", &seq, &t, &state).code(), Status::Code::kNotFound);
+  ASSERT_TRUE(checkpoints.Put("j1", 12, 5.0, "again").ok());
 
   // Deleting the job removes everything of it.
   ASSERT_TRUE(jobs.Delete("j1").ok());

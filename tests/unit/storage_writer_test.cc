@@ -155,6 +155,42 @@ TEST(EventWriterTest, ByteBoundHoldsBackButAnOversizedEventGoesAlone) {
   EXPECT_EQ(disk.committed()[2].event.snapshot().sequence(), 3u);
 }
 
+// A checkpoint waits for room like a snapshot, and progress behind it cannot be merged into
+// progress before it: the checkpoint stays behind exactly the events appended before it.
+TEST(EventWriterTest, ACheckpointKeepsItsPlaceAndIsNeverDropped) {
+  GatedCommit disk;
+  EventWriterOptions options;
+  options.max_events = 2;
+  EventWriter writer([&](std::vector<Item>* b) { disk(b); }, options);
+  writer.Append("j", Snapshot(1));
+  disk.WaitEntered(1);
+  writer.Append("j", Progress(0.5));
+  auto cp = std::make_shared<v1::EngineCheckpoint>();
+  cp->set_simulated_time_s(0.5);
+  writer.Append("j", cp);  // the queue is full now
+  std::atomic<bool> queued{false};
+  std::thread producer([&] {
+    writer.Append("j", Progress(1.0));
+    writer.Append("j", std::make_shared<v1::EngineCheckpoint>());
+    queued = true;
+  });
+  std::this_thread::sleep_for(100ms);
+  EXPECT_FALSE(queued);
+  EXPECT_EQ(writer.stats().coalesced, 0u);
+  disk.Open();
+  producer.join();
+  writer.Stop();
+  std::vector<std::string> order;
+  for (const Item& item : disk.committed()) {
+    order.push_back(
+        item.checkpoint ? "C"
+        : item.event.has_snapshot()
+            ? "S"
+            : "P" + std::to_string(static_cast<int>(2 * item.event.progress().simulated_time_s())));
+  }
+  EXPECT_EQ(order, (std::vector<std::string>{"S", "P1", "C", "P2", "C"}));
+}
+
 TEST(EventWriterTest, WaitCommittedReturnsOnlyAfterTheCommit) {
   GatedCommit disk;
   EventWriter writer([&](std::vector<Item>* b) { disk(b); });

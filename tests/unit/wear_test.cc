@@ -134,6 +134,57 @@ TEST(Wear, Deterministic) {
   EXPECT_EQ(a.snapshots.back().profile.z_m, b.snapshots.back().profile.z_m);
 }
 
+// A run resumed from any of its checkpoints goes on exactly (to the bit) as the uninterrupted run:
+// the same time history, summary, wear figures and later profiles. The refresh interval is long
+// so that some checkpoints fall while a wheelset's table is older than its profiles.
+TEST(Wear, ResumedFromACheckpointGoesOnExactlyAsTheUninterruptedRun) {
+  Case c = ShortCase(1.0, 2.0);
+  c.geometry_refresh_interval_s = 0.2;
+  std::vector<Checkpoint> saved;
+  Checkpointing every_half_second;
+  every_half_second.due = [](double t) { return std::fmod(t + 1e-9, 0.5) < 1e-6; };
+  every_half_second.save = [&](const Checkpoint& cp) { saved.push_back(cp); };
+  const CaseResult whole = RunCase(c, {}, 0.25, {}, every_half_second);
+  ASSERT_EQ(saved.size(), 3u);  // at 0.5, 1.0 and 1.5 s; none at the end
+  int changed = 0;
+  int stale = 0;
+  for (const Checkpoint& cp : saved) {
+    for (const auto& w : cp.wheels) changed += w.changes;
+    stale += cp.stale != 0 ? 1 : 0;
+  }
+  ASSERT_GT(changed, 0);
+  ASSERT_GT(stale, 0);
+  for (const Checkpoint& cp : saved) {
+    SCOPED_TRACE("resumed at step " + std::to_string(cp.steps));
+    Checkpointing resume;
+    resume.resume = &cp;
+    const CaseResult rest = RunCase(c, {}, 0.25, {}, resume);
+    EXPECT_EQ(rest.status, whole.status);
+    EXPECT_EQ(rest.history.values, whole.history.values);
+    EXPECT_EQ(rest.summary.max_abs_lateral_front_m, whole.summary.max_abs_lateral_front_m);
+    EXPECT_EQ(rest.summary.flange_contact_time_fraction_rear,
+              whole.summary.flange_contact_time_fraction_rear);
+    EXPECT_EQ(rest.summary.steps, whole.summary.steps);
+    for (int w = 0; w < 4; ++w) {
+      EXPECT_EQ(rest.wheels[w].volume_m3, whole.wheels[w].volume_m3);
+      EXPECT_EQ(rest.wheels[w].work_j, whole.wheels[w].work_j);
+      EXPECT_EQ(rest.wheels[w].sliding_distance_m, whole.wheels[w].sliding_distance_m);
+      EXPECT_EQ(rest.wheels[w].profile_changes, whole.wheels[w].profile_changes);
+    }
+    // The snapshots after the checkpoint, and no earlier one again.
+    ASSERT_LE(rest.snapshots.size(), whole.snapshots.size());
+    const size_t first = whole.snapshots.size() - rest.snapshots.size();
+    for (size_t i = 0; i < rest.snapshots.size(); ++i) {
+      EXPECT_EQ(rest.snapshots[i].profile.z_m, whole.snapshots[first + i].profile.z_m);
+      EXPECT_EQ(rest.snapshots[i].simulated_time_s, whole.snapshots[first + i].simulated_time_s);
+    }
+    if (first < whole.snapshots.size()) {
+      EXPECT_GT(whole.snapshots[first].simulated_time_s,
+                static_cast<double>(cp.steps) * c.dynamics.time_step_s);
+    }
+  }
+}
+
 // A run that meets conformal contact ends cleanly with its reason and keeps its profiles. Here
 // the wheel's tread is hollowed to 0.2548 m right above the top of the 132 RE rail's 10 in
 // (0.254 m) crown: almost conformal, the Hertz patch some 26 times wider than long (beyond the
