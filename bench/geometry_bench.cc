@@ -52,5 +52,30 @@ void BM_Lookup(benchmark::State& state) {
 }
 BENCHMARK(BM_Lookup);
 
+// What the wear process pays after a profile change: a lazy table (the centre's block of 16
+// rows), then the blocks the wheelset reaches, here shifts up to +/-3 mm (4 blocks).
+void BM_LazyRebuildAfterProfileChange(benchmark::State& state) {
+  WheelsetGeometry g = Make("aar-1in20", "rail-132re", TrackSetup{});
+  const auto w = *profile::BuiltinProfile("aar-1in20");
+  for (auto _ : state) {
+    g.SetWheel(true, w);
+    const ContactTable t = g.LazyTable();
+    benchmark::DoNotOptimize(t.Lookup(-0.003));
+    benchmark::DoNotOptimize(t.Lookup(0.003));
+  }
+}
+BENCHMARK(BM_LazyRebuildAfterProfileChange)->Unit(benchmark::kMillisecond);
+
+void BM_LazyLookup(benchmark::State& state) {
+  const ContactTable t = Make("aar-1in20", "rail-132re", TrackSetup{}).LazyTable();
+  for (double y = -0.0123; y < 0.0124; y += 1e-4) t.Lookup(y);  // every block made
+  double y = -0.0123;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(t.Lookup(y));
+    y = y > 0.0123 ? -0.0123 : y + 1.7e-5;
+  }
+}
+BENCHMARK(BM_LazyLookup);
+
 }  // namespace
 }  // namespace wheelwear::geometry

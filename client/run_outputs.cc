@@ -1,6 +1,7 @@
 #include "client/run_outputs.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,12 +20,17 @@ void WriteHistoryCsv(const vehicle::TimeHistory& h, const std::filesystem::path&
   std::ofstream out(file);
   for (size_t i = 0; i < h.columns.size(); ++i) out << (i ? "," : "") << h.columns[i];
   out << "\n";
-  char buf[32];
+  // std::to_chars prints as printf's %.9g does, several times faster.
+  char buf[40];
   const size_t nc = h.columns.size();
   for (size_t r = 0; r < h.rows(); ++r) {
     for (size_t c = 0; c < nc; ++c) {
-      std::snprintf(buf, sizeof buf, "%.9g", h.values[r * nc + c]);
-      out << (c ? "," : "") << buf;
+      char* end = buf;
+      if (c > 0) *end++ = ',';
+      end =
+          std::to_chars(end, buf + sizeof buf, h.values[r * nc + c], std::chars_format::general, 9)
+              .ptr;
+      out.write(buf, end - buf);
     }
     out << "\n";
   }

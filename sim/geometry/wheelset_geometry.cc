@@ -331,12 +331,18 @@ GeometryRow WheelsetGeometry::CalcRow(double y_w, double roll_guess) const {
   return SolveRow(y_w, roll_guess, SIZE_MAX, SIZE_MAX, &gl, &gr, &li, &ri);
 }
 
-ContactTable WheelsetGeometry::CalcTable() const {
-  ContactTable table;
+int WheelsetGeometry::Shape(ContactTable* table) const {
   const double step = options_.shift_step_m;
   const int half = static_cast<int>(std::lround(options_.max_shift_m / step));
-  table.y_min_ = -half * step;
-  table.step_ = step;
+  table->y_min_ = -half * step;
+  table->step_ = step;
+  return half;
+}
+
+ContactTable WheelsetGeometry::CalcTable() const {
+  ContactTable table;
+  const int half = Shape(&table);
+  const double step = table.step_;
   table.rows_.resize(static_cast<size_t>(2 * half + 1));
   // From the centre outwards, each shift starting from its neighbour's roll and contacts.
   std::vector<double> gl(left_.wheel.grid_z().size()), gr(right_.wheel.grid_z().size());
@@ -381,10 +387,70 @@ ContactTable WheelsetGeometry::CalcTable() const {
   return table;
 }
 
+ContactTable WheelsetGeometry::LazyTable() const {
+  ContactTable table;
+  const int half = Shape(&table);
+  const size_t n = static_cast<size_t>(2 * half + 1);
+  table.lookup_.resize(n);
+  table.seeds_.resize(n);
+  table.ready_.assign((n + ContactTable::kBlockRows - 1) / ContactTable::kBlockRows, false);
+  table.source_ = std::make_shared<const WheelsetGeometry>(*this);
+  table.MakeBlock((n / 2) / ContactTable::kBlockRows);  // the centre's, with the datum
+  return table;
+}
+
+void WheelsetGeometry::FillBlock(const ContactTable& table, size_t block) const {
+  const size_t n = table.lookup_.size();
+  const size_t centre = n / 2;
+  const size_t first = block * ContactTable::kBlockRows;
+  const size_t end = std::min(first + ContactTable::kBlockRows, n);
+  std::vector<double> gl(left_.wheel.grid_z().size()), gr(right_.wheel.grid_z().size());
+  auto solve = [&](size_t k, const ContactTable::Seed& from) {
+    // As CalcTable computes its shifts, to the bit.
+    const double y = (static_cast<int>(k) - static_cast<int>(centre)) * table.step_;
+    ContactTable::Seed& seed = table.seeds_[k];
+    GeometryRow row = SolveRow(y, from.roll_rad, from.left_index, from.right_index, &gl, &gr,
+                               &seed.left_index, &seed.right_index);
+    seed.roll_rad = row.roll_rad;
+    return row;
+  };
+  auto store = [&](size_t k, GeometryRow row) {
+    row.vertical_m -= table.vertical_datum_m_;
+    table.lookup_[k] = LookupOf(row);
+  };
+  // The sweeps of CalcTable: the centre from roll 0 and full scans, each other row from its
+  // inner neighbour's roll and contacts.
+  if (first <= centre && centre < end) {
+    const GeometryRow c = solve(centre, {0.0, SIZE_MAX, SIZE_MAX});
+    table.vertical_datum_m_ = c.vertical_m;
+    store(centre, c);
+    for (size_t k = centre + 1; k < end; ++k) store(k, solve(k, table.seeds_[k - 1]));
+    for (size_t k = centre; k-- > first;) store(k, solve(k, table.seeds_[k + 1]));
+  } else if (first > centre) {
+    for (size_t k = first; k < end; ++k) store(k, solve(k, table.seeds_[k - 1]));
+  } else {
+    for (size_t k = end; k-- > first;) store(k, solve(k, table.seeds_[k + 1]));
+  }
+}
+
+void ContactTable::MakeBlock(size_t block) const {
+  // The blocks between the centre's and this one first: each starts from its inner neighbour.
+  const size_t centre_block = (lookup_.size() / 2) / kBlockRows;
+  for (size_t b = centre_block;; b = b < block ? b + 1 : b - 1) {
+    if (!ready_[b]) {
+      source_->FillBlock(*this, b);
+      ready_[b] = true;
+    }
+    if (b == block) break;
+  }
+}
+
 GeometryLookup ContactTable::Lookup(double y_w) const {
   const double q = std::clamp((y_w - y_min_) / step_, 0.0, static_cast<double>(lookup_.size() - 1));
   size_t k = static_cast<size_t>(q);
   if (k + 1 >= lookup_.size()) k = lookup_.size() - 2;
+  Ensure(k);
+  Ensure(k + 1);
   const double t = q - static_cast<double>(k);
   const GeometryLookup& a = lookup_[k];
   const GeometryLookup& b = lookup_[k + 1];

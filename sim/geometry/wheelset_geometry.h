@@ -9,6 +9,7 @@
 // left and rolled by phi (positive: left side up).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -84,12 +85,16 @@ struct GeometryLookup {
   double left_wheel_y_m, right_wheel_y_m;  // on the wheel profiles (own frames)
 };
 
+class WheelsetGeometry;
+
 class ContactTable {
  public:
+  // Every row of a table made by CalcTable; none of a lazy one (LazyTable).
   const std::vector<GeometryRow>& rows() const { return rows_; }
   double y_min_m() const { return y_min_; }
   double step_m() const { return step_; }
-  // Linear interpolation between rows; clamped at the table's ends. Allocates nothing.
+  // Linear interpolation between rows; clamped at the table's ends. Allocates nothing, except
+  // that a lazy table makes the block of rows a shift falls in when it is first asked for.
   GeometryLookup Lookup(double y_w_m) const;
   // The smallest shift towards each side that puts that side's flange in contact, as a positive
   // number; empty when it does not happen within the table.
@@ -98,11 +103,27 @@ class ContactTable {
 
  private:
   friend class WheelsetGeometry;
+  static constexpr size_t kBlockRows = 16;
+  void Ensure(size_t row) const {
+    if (source_ != nullptr && !ready_[row / kBlockRows]) MakeBlock(row / kBlockRows);
+  }
+  void MakeBlock(size_t block) const;
   std::vector<GeometryRow> rows_;
-  std::vector<GeometryLookup> lookup_;
+  mutable std::vector<GeometryLookup> lookup_;
   double y_min_ = 0;
   double step_ = 1;
   std::optional<double> onset_left_, onset_right_;
+  // A lazy table: a copy of the geometry it was made from, which blocks of rows are made, and
+  // where each made row's solution ended (the start of its outer neighbour's), and the centre
+  // row's vertical position (the datum of every row's).
+  struct Seed {
+    double roll_rad = 0;
+    size_t left_index = 0, right_index = 0;
+  };
+  std::shared_ptr<const WheelsetGeometry> source_;
+  mutable std::vector<bool> ready_;
+  mutable std::vector<Seed> seeds_;
+  mutable double vertical_datum_m_ = 0;  // set with the centre's block
 };
 
 // A wheelset's two wheel profiles on two rail profiles. Builds contact tables; cheap to rebuild
@@ -122,6 +143,12 @@ class WheelsetGeometry {
 
   // The table from -max_shift to +max_shift.
   ContactTable CalcTable() const;
+  // The same table, made kBlockRows rows at a time as lookups first reach them (no flange
+  // onsets). The dynamics visits a few millimetres between two profile updates, so a rebuild
+  // after an update costs a few blocks instead of the whole table. A block is solved from its
+  // inner neighbour (made first if need be), as CalcTable sweeps from the centre outwards, so
+  // its rows are CalcTable's exactly, whatever the order of lookups.
+  ContactTable LazyTable() const;
   // One shift; `roll_guess` speeds up a sweep.
   GeometryRow CalcRow(double y_w_m, double roll_guess_rad = 0) const;
 
@@ -167,6 +194,12 @@ class WheelsetGeometry {
   GeometryRow SolveRow(double y_w, double roll, size_t left_hint, size_t right_hint,
                        std::vector<double>* gaps_left, std::vector<double>* gaps_right,
                        size_t* left_index, size_t* right_index) const;
+
+  friend class ContactTable;
+  // Sets the table's first shift and step; returns the number of shifts either side of 0.
+  int Shape(ContactTable* table) const;
+  // Block `block` of `table` (a lazy one), its inner neighbour being made.
+  void FillBlock(const ContactTable& table, size_t block) const;
 
   TrackSetup track_;
   GeometryOptions options_;

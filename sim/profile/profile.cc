@@ -180,12 +180,18 @@ std::string FormatProfileText(const Profile& p) {
       << (p.kind == ProfileKind::kWheel ? "tread datum on the taping line"
                                         : "top of the head on its centre line")
       << "\n";
+  // std::to_chars prints as printf's %.6f does, several times faster (a run writes thousands of
+  // profiles).
+  std::string text = out.str();
   char line[64];
   for (size_t i = 0; i < p.y_m.size(); ++i) {
-    std::snprintf(line, sizeof line, "%.6f %.6f\n", p.y_m[i] * 1e3, p.z_m[i] * 1e3);
-    out << line;
+    char* end = std::to_chars(line, line + 30, p.y_m[i] * 1e3, std::chars_format::fixed, 6).ptr;
+    *end++ = ' ';
+    end = std::to_chars(end, line + 62, p.z_m[i] * 1e3, std::chars_format::fixed, 6).ptr;
+    *end++ = '\n';
+    text.append(line, end);
   }
-  return out.str();
+  return text;
 }
 
 Profile Mirrored(const Profile& p) {

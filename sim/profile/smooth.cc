@@ -2,15 +2,36 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 namespace wheelwear::profile {
 
-std::vector<double> WhittakerSmooth(const std::vector<double>& values, double lambda) {
-  const size_t n = values.size();
-  if (n < 3 || !(lambda > 0)) return values;
-  // (I + lambda D^T D) s = z with D the (n-2) x n second-difference matrix: symmetric, positive
-  // definite, five diagonals. Banded LDL^T without pivoting.
+namespace {
+
+// The last few factorizations a thread used, found by their key: the wear process smooths
+// profiles of one length with one lambda again and again, and the factor depends on nothing else.
+template <typename Factor, typename Key, typename Make>
+const Factor& Cached(const Key& key, Make make) {
+  constexpr size_t kKept = 4;
+  thread_local std::vector<std::pair<Key, std::shared_ptr<const Factor>>> kept;
+  for (const auto& [k, f] : kept) {
+    if (k == key) return *f;
+  }
+  if (kept.size() == kKept) kept.erase(kept.begin());
+  kept.emplace_back(key, std::make_shared<const Factor>(make()));
+  return *kept.back().second;
+}
+
+// (I + lambda D^T D) = L D L^T of the Whittaker smoother, D the (n-2) x n second-difference
+// matrix: symmetric, positive definite, five diagonals; L unit lower with sub-diagonals l1, l2.
+struct WhittakerFactor {
+  std::vector<double> diag, l1, l2;
+};
+
+WhittakerFactor FactorWhittaker(size_t n, double lambda) {
   std::vector<double> d0(n), d1(n, 0.0), d2(n, 0.0);  // main, first and second super-diagonal
   for (size_t i = 0; i + 2 < n; ++i) {
     // Row of D: (1, -2, 1) at columns i, i+1, i+2; add lambda * outer product.
@@ -22,29 +43,55 @@ std::vector<double> WhittakerSmooth(const std::vector<double>& values, double la
     }
   }
   for (size_t i = 0; i < n; ++i) d0[i] += 1.0;
-  // Factor: A = L D L^T, L unit lower with two sub-diagonals l1, l2.
-  std::vector<double> diag(n), l1(n, 0.0), l2(n, 0.0);
+  // Banded LDL^T without pivoting.
+  WhittakerFactor f{std::vector<double>(n), std::vector<double>(n, 0.0),
+                    std::vector<double>(n, 0.0)};
   for (size_t i = 0; i < n; ++i) {
     double v = d0[i];
-    if (i >= 1) v -= l1[i - 1] * l1[i - 1] * diag[i - 1];
-    if (i >= 2) v -= l2[i - 2] * l2[i - 2] * diag[i - 2];
-    diag[i] = v;
+    if (i >= 1) v -= f.l1[i - 1] * f.l1[i - 1] * f.diag[i - 1];
+    if (i >= 2) v -= f.l2[i - 2] * f.l2[i - 2] * f.diag[i - 2];
+    f.diag[i] = v;
     if (i + 1 < n) {
       double w = d1[i];
-      if (i >= 1) w -= l2[i - 1] * l1[i - 1] * diag[i - 1];
-      l1[i] = w / diag[i];
+      if (i >= 1) w -= f.l2[i - 1] * f.l1[i - 1] * f.diag[i - 1];
+      f.l1[i] = w / f.diag[i];
     }
-    if (i + 2 < n) l2[i] = d2[i] / diag[i];
+    if (i + 2 < n) f.l2[i] = d2[i] / f.diag[i];
   }
+  return f;
+}
+
+// The Thomas algorithm's denominators of the natural spline's system on a uniform grid (rows
+// 1 .. n-2, m[0] = m[n-1] = 0) and their inverses: they depend on n only.
+struct SplineFactor {
+  std::vector<double> denom, inverse;
+};
+
+SplineFactor FactorSpline(size_t n) {
+  SplineFactor f{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
+  for (size_t i = 1; i + 1 < n; ++i) {
+    f.denom[i] = 4.0 - (i > 1 ? f.inverse[i - 1] : 0.0);
+    f.inverse[i] = 1.0 / f.denom[i];
+  }
+  return f;
+}
+
+}  // namespace
+
+std::vector<double> WhittakerSmooth(const std::vector<double>& values, double lambda) {
+  const size_t n = values.size();
+  if (n < 3 || !(lambda > 0)) return values;
+  const WhittakerFactor& f =
+      Cached<WhittakerFactor>(std::pair{n, lambda}, [&] { return FactorWhittaker(n, lambda); });
   std::vector<double> s(values);
   for (size_t i = 1; i < n; ++i) {
-    s[i] -= l1[i - 1] * s[i - 1];
-    if (i >= 2) s[i] -= l2[i - 2] * s[i - 2];
+    s[i] -= f.l1[i - 1] * s[i - 1];
+    if (i >= 2) s[i] -= f.l2[i - 2] * s[i - 2];
   }
-  for (size_t i = 0; i < n; ++i) s[i] /= diag[i];
+  for (size_t i = 0; i < n; ++i) s[i] /= f.diag[i];
   for (size_t i = n; i-- > 0;) {
-    if (i + 1 < n) s[i] -= l1[i] * s[i + 1];
-    if (i + 2 < n) s[i] -= l2[i] * s[i + 2];
+    if (i + 1 < n) s[i] -= f.l1[i] * s[i + 1];
+    if (i + 2 < n) s[i] -= f.l2[i] * s[i + 2];
   }
   return s;
 }
@@ -70,19 +117,15 @@ SmoothProfile::SmoothProfile(const Profile& profile, const SmoothingOptions& opt
   // z[i+1])/h^2.
   m_.assign(n, 0.0);
   if (n >= 3) {
-    std::vector<double> c(n, 0.0), r(n, 0.0);
-    for (size_t i = 1; i + 1 < n; ++i) {
-      r[i] = 6.0 * (z_[i - 1] - 2 * z_[i] + z_[i + 1]) / (step_ * step_);
-    }
     // Thomas algorithm on rows 1 .. n-2 (m[0] = m[n-1] = 0).
-    std::vector<double> cp(n, 0.0), dp(n, 0.0);
+    const SplineFactor& f = Cached<SplineFactor>(n, [n] { return FactorSpline(n); });
+    std::vector<double> dp(n, 0.0);
     for (size_t i = 1; i + 1 < n; ++i) {
-      const double denom = 4.0 - (i > 1 ? cp[i - 1] : 0.0);
-      cp[i] = 1.0 / denom;
-      dp[i] = (r[i] - (i > 1 ? dp[i - 1] : 0.0)) / denom;
+      const double r = 6.0 * (z_[i - 1] - 2 * z_[i] + z_[i + 1]) / (step_ * step_);
+      dp[i] = (r - (i > 1 ? dp[i - 1] : 0.0)) / f.denom[i];
     }
     for (size_t i = n - 2; i >= 1; --i) {
-      m_[i] = dp[i] - cp[i] * m_[i + 1];
+      m_[i] = dp[i] - f.inverse[i] * m_[i + 1];
       if (i == 1) break;
     }
   }

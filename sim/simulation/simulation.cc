@@ -140,7 +140,7 @@ CaseResult RunCase(const Case& c, const ProgressCallback& progress, double progr
       }
     }
   }
-  geometry::ContactTable tables[2] = {front.CalcTable(), rear.CalcTable()};
+  geometry::ContactTable tables[2] = {front.LazyTable(), rear.LazyTable()};
   // The alignment covers both wheelsets' positions over the whole run.
   const double l = c.vehicle.parameters.half_wheelbase_m;
   const track::Alignment alignment(c.alignment, -l - 5.0,
@@ -190,7 +190,7 @@ CaseResult RunCase(const Case& c, const ProgressCallback& progress, double progr
             run.time() - rebuilt[w] < c.geometry_refresh_interval_s - 1e-12) {
           continue;
         }
-        tables[w] = geometry[w]->CalcTable();
+        tables[w] = geometry[w]->LazyTable();
         rebuilt[w] = run.time();
         stale &= ~(1 << w);
         refreshed = true;

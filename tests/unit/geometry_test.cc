@@ -139,6 +139,50 @@ TEST(Geometry, LookupInterpolatesTheTable) {
   EXPECT_EQ(t.Lookup(1.0).delta_r_m, t.rows().back().delta_r_m);
 }
 
+// A lazy table (made block by block as lookups reach it) is the full table, to the bit, whatever
+// the order in which its blocks are made.
+TEST(Geometry, LazyTableIsTheFullTableWhateverTheOrderOfLookups) {
+  for (const char* wheel : {"aar-1in20", "heumann"}) {
+    SCOPED_TRACE(wheel);
+    const WheelsetGeometry g(Builtin(wheel), Builtin(wheel), Builtin("rail-132re"),
+                             Builtin("rail-132re"), TrackSetup{});
+    const ContactTable full = g.CalcTable();
+    const ContactTable outwards = g.LazyTable();
+    const ContactTable inwards = g.LazyTable();
+    EXPECT_TRUE(outwards.rows().empty());
+    const size_t n = full.rows().size();
+    for (size_t k = 0; k < n; ++k) {
+      const GeometryRow& row = full.rows()[k];
+      const GeometryLookup a = outwards.Lookup(row.y_w_m);
+      // The other one from both ends towards the centre.
+      const double y_other = full.rows()[k % 2 == 0 ? k / 2 : n - 1 - k / 2].y_w_m;
+      inwards.Lookup(y_other);
+      const GeometryLookup f = full.Lookup(row.y_w_m);
+      EXPECT_EQ(a.roll_rad, f.roll_rad) << row.y_w_m;
+      EXPECT_EQ(a.roll_slope, f.roll_slope) << row.y_w_m;
+      EXPECT_EQ(a.delta_r_m, f.delta_r_m) << row.y_w_m;
+      EXPECT_EQ(a.left_contact_angle_rad, f.left_contact_angle_rad) << row.y_w_m;
+      EXPECT_EQ(a.right_wheel_y_m, f.right_wheel_y_m) << row.y_w_m;
+      EXPECT_EQ(a.left_rail_radius_m, f.left_rail_radius_m) << row.y_w_m;
+    }
+    for (size_t k = 0; k < n; ++k) {
+      const double y = full.rows()[k].y_w_m;
+      const GeometryLookup a = outwards.Lookup(y), b = inwards.Lookup(y);
+      EXPECT_EQ(a.roll_rad, b.roll_rad) << y;
+      EXPECT_EQ(a.delta_r_m, b.delta_r_m) << y;
+      EXPECT_EQ(a.left_rolling_radius_m, b.left_rolling_radius_m) << y;
+    }
+    // The geometry it came from may change afterwards: the lazy table keeps its own copy.
+    WheelsetGeometry changed = g;
+    const ContactTable before = changed.LazyTable();
+    Profile worn = Builtin(wheel);
+    for (double& z : worn.z_m) z += 1e-4;
+    changed.SetWheel(true, worn);
+    EXPECT_EQ(before.Lookup(0.004).delta_r_m, outwards.Lookup(0.004).delta_r_m);
+    EXPECT_NE(changed.LazyTable().Lookup(0.004).delta_r_m, outwards.Lookup(0.004).delta_r_m);
+  }
+}
+
 // --- EN 15302 (UIC 519) reference cases, ../shared/validation/en15302 (Annex E/F) ---
 
 std::vector<double> ReadColumn(const std::string& file, size_t column, size_t columns) {
