@@ -6,7 +6,8 @@ wheelwear_add_test(contact_kalker_test SOURCES contact_kalker_test.cc LIBS wheel
 wheelwear_add_test(contact_fastsim_test SOURCES contact_fastsim_test.cc LIBS wheelwear_sim LABELS unit)
 wheelwear_add_test(profile_test SOURCES profile_test.cc LIBS wheelwear_sim LABELS unit)
 wheelwear_add_test(geometry_test SOURCES geometry_test.cc LIBS wheelwear_sim LABELS unit)
-wheelwear_add_test(dynamics_test SOURCES dynamics_test.cc LIBS wheelwear_sim LABELS unit)
+wheelwear_add_test(dynamics_test SOURCES dynamics_test.cc LIBS wheelwear_sim Eigen3::Eigen
+  LABELS unit)
 wheelwear_add_test(wear_test SOURCES wear_test.cc LIBS wheelwear_sim LABELS unit)
 wheelwear_add_test(storage_stores_test SOURCES storage_stores_test.cc
   LIBS wheelwear_storage LABELS unit)

@@ -1,8 +1,12 @@
 #include "sim/vehicle/dynamics.h"
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
+#include <cstdio>
 #include <numbers>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "sim/profile/builtin.h"
@@ -99,6 +103,89 @@ TEST(HalfCar, RigidTruckRollsWithItsKinematicWavelength) {
   const double ratio = 0.91;
   const double expected = 2 * kPi * std::sqrt(e * r0 / 0.05 * (1 + ratio * l * l / (e * e)));
   EXPECT_NEAR(measured / expected, 1.0, 0.03) << measured << " vs " << expected;
+}
+
+// The eigenvalues of the model linearised at rest on perfect track: a central-difference
+// Jacobian of the right-hand side (steps of 1e-7 in every state, within the linear range of the
+// creep forces and of the contact table's rows; the centre-plate slider, far from breakout, acts
+// as its spring).
+Eigen::VectorXcd RestEigenvalues(const HalfCarModel& model) {
+  constexpr double h = 1e-7;
+  Eigen::MatrixXd jacobian(kStateSize, kStateSize);
+  for (int j = 0; j < kStateSize; ++j) {
+    State plus{}, minus{}, f_plus{}, f_minus{};
+    plus[static_cast<size_t>(j)] = h;
+    minus[static_cast<size_t>(j)] = -h;
+    model.Derivative(plus, 0.0, &f_plus);
+    model.Derivative(minus, 0.0, &f_minus);
+    for (int i = 0; i < kStateSize; ++i) {
+      jacobian(i, j) = (f_plus[static_cast<size_t>(i)] - f_minus[static_cast<size_t>(i)]) / (2 * h);
+    }
+  }
+  return Eigen::EigenSolver<Eigen::MatrixXd>(jacobian, false).eigenvalues();
+}
+
+// The kinematic mode: the oscillatory eigenvalue with the largest real part.
+std::complex<double> KinematicMode(const Eigen::VectorXcd& eigenvalues) {
+  std::complex<double> best(-1e300, 0);
+  for (const auto& l : eigenvalues) {
+    if (l.imag() > 1e-6 && l.real() > best.real()) best = l;
+  }
+  return best;
+}
+
+// The rigid truck of the test above, linearised: its kinematic eigenvalue oscillates at
+// 2 pi V / (Klingel's truck wavelength) (the same closed form and inputs) and, without damping
+// from the suspension, is nearly undamped at this speed.
+TEST(HalfCar, LinearisedRigidTruckHasKlingelsFrequency) {
+  Rig rig(3.0);
+  HalfCarParameters& p = rig.setup.parameters;
+  p.lateral_stiffness_n_per_m = 0;
+  p.lateral_damping_n_s_per_m = 0;
+  p.centreplate_breakout_n_m = 0;
+  p.centreplate_damping_n_m_s_per_rad = 0;
+  p.warp_stiffness_n_m_per_rad = 1e9;
+  p.warp_damping_n_m_s_per_rad = 0;
+  HalfCarModel model(rig.setup, &rig.table, &rig.table, rig.alignment.get());
+  const std::complex<double> mode = KinematicMode(RestEigenvalues(model));
+  const geometry::GeometryLookup g = rig.table.Lookup(0.0);
+  const double e = 0.5 * (g.left_arm_m + g.right_arm_m);
+  const double r0 = model.nominal_radius_m(0);
+  const double l = p.half_wheelbase_m;
+  const double wavelength = 2 * kPi * std::sqrt(e * r0 / 0.05 * (1 + 0.91 * l * l / (e * e)));
+  EXPECT_NEAR(mode.imag() / (2 * kPi * 3.0 / wavelength), 1.0, 0.03) << mode;
+  EXPECT_LT(std::abs(mode.real()) / std::abs(mode), 0.05) << mode;
+}
+
+// The empty car on its suspension, its centre plate slipping freely (breakout 0: the thesis'
+// 606 ft-lb is passed at 12 urad of relative yaw, so on random track it slips nearly always):
+// stable at 45 mph, and the linear critical speed (the kinematic mode's real part crossing zero,
+// by bisection on the speed) between 80 and 100 mph, as the time-domain runs on perfect track
+// found (docs/model.md). Stuck (linearised about rest with the default breakout), the centre
+// plate's stiffness locks the truck's yaw to the car body and no kinematic oscillation is left.
+TEST(HalfCar, LinearCriticalSpeedLiesBetween80And100Mph) {
+  constexpr double kMph = 0.44704;
+  auto mode_at = [](double speed_m_per_s, bool slipping) {
+    Rig rig(speed_m_per_s);
+    if (slipping) rig.setup.parameters.centreplate_breakout_n_m = 0;
+    const HalfCarModel model(rig.setup, &rig.table, &rig.table, rig.alignment.get());
+    return KinematicMode(RestEigenvalues(model));
+  };
+  const std::complex<double> at45 = mode_at(45 * kMph, true);
+  EXPECT_LT(at45.real(), 0.0) << at45;
+  const std::complex<double> stuck = mode_at(45 * kMph, false);
+  EXPECT_GT(std::abs(stuck.imag()), 5 * std::abs(at45.imag())) << stuck;  // only fast modes
+  double lo = 45 * kMph, hi = 120 * kMph;
+  ASSERT_GT(mode_at(hi, true).real(), 0.0);
+  for (int it = 0; it < 12; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (mode_at(mid, true).real() < 0 ? lo : hi) = mid;
+  }
+  const double critical_mph = 0.5 * (lo + hi) / kMph;
+  std::printf("linear critical speed %.1f mph; kinematic mode at 45 mph: %.2f Hz, damping %.3f\n",
+              critical_mph, at45.imag() / (2 * kPi), -at45.real() / std::abs(at45));
+  EXPECT_GT(critical_mph, 80.0);
+  EXPECT_LT(critical_mph, 100.0);
 }
 
 // The same case and seed give bit-identical histories.
