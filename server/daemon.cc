@@ -28,6 +28,11 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
     return false;
   }
   spdlog::info("database {} at schema version {}", db_path.string(), database_->schema_version());
+  // A second connection for the read-only calls: in WAL mode they do not wait for commits.
+  if (storage::Status s = storage::Database::Open(db_path, &reader_); !s.ok()) {
+    *error = s.message();
+    return false;
+  }
 
   JobManagerOptions job_options;
   job_options.workers = config.workers > 0
@@ -78,7 +83,7 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
     return false;
   }
 
-  jobs_ = std::make_unique<JobManager>(database_.get(), job_options);
+  jobs_ = std::make_unique<JobManager>(database_.get(), job_options, reader_.get());
   service_ = std::make_unique<WheelwearService>(
       database_->schema_version(), std::chrono::system_clock::now(), jobs_.get(), tokens);
   grpc::EnableDefaultHealthCheckService(true);
@@ -127,6 +132,7 @@ void Daemon::Shutdown() {
   }
   service_.reset();
   jobs_.reset();
+  reader_.reset();
   database_.reset();
 }
 

@@ -37,6 +37,7 @@ class Daemon {
 
  private:
   std::unique_ptr<storage::Database> database_;
+  std::unique_ptr<storage::Database> reader_;  // for the read-only calls
   std::unique_ptr<JobManager> jobs_;
   std::unique_ptr<WheelwearService> service_;
   std::unique_ptr<grpc::Server> server_;

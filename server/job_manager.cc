@@ -118,8 +118,9 @@ std::string NewJobId() { return NewId("j"); }
 
 }  // namespace
 
-JobManager::JobManager(storage::Database* db, const JobManagerOptions& options)
-    : db_(db), options_(options) {
+JobManager::JobManager(storage::Database* db, const JobManagerOptions& options,
+                       storage::Database* reader)
+    : db_(db), reader_(reader), options_(options) {
   // Jobs left by an earlier run. Queued ones are queued again. Those handed to Slurm are followed
   // again where they are (their workers retry their reports until the daemon is back). Those a
   // local worker was running are replayed (below).
@@ -176,6 +177,10 @@ void JobManager::Start(const std::string& daemon_address) {
 
 JobManager::~JobManager() { Shutdown(); }
 
+JobManager::Reading::Reading(JobManager* m)
+    : lock_(m->reader_ != nullptr ? m->read_mu_ : m->mu_),
+      db_(m->reader_ != nullptr ? m->reader_ : m->db_) {}
+
 // Profiles by name: built-in ones first, then those uploaded to the database. Takes mu_ for the
 // database read only, so validating a spec (which smooths profiles) holds nobody up; callers must
 // not hold mu_.
@@ -185,8 +190,8 @@ jobspec::ProfileLookup JobManager::Profiles() {
     if (auto p = profile::BuiltinProfile(name)) return p;
     v1::Profile stored;
     {
-      std::lock_guard lock(mu_);
-      if (!storage::ProfileStore(db_).Get(name, &stored).ok()) return std::nullopt;
+      const Reading reading(this);
+      if (!storage::ProfileStore(reading.db()).Get(name, &stored).ok()) return std::nullopt;
     }
     return jobspec::ProfileFromProto(stored, kind);
   };
@@ -299,6 +304,17 @@ void JobManager::Remember(const std::string& job_id, v1::JobEvent event) {
 void JobManager::Publish(bool committed) {
   if (uncommitted_.empty()) return;
   for (auto& [id, e] : uncommitted_) {
+    if (committed && e.has_state()) {
+      // Stored: logged once, and an end counted in the throughput.
+      const v1::JobState state = e.state().state();
+      spdlog::info("job {} {}{}", id, storage::JobStateName(state),
+                   e.state().reason().empty() ? "" : ": " + e.state().reason());
+      v1::Job job;
+      if (Terminal(state) && storage::JobStore(db_).Get(id, &job).ok()) {
+        ended_.emplace_back(std::chrono::steady_clock::now(),
+                            job.progress() * job.spec().simulated_time_s());
+      }
+    }
     if (committed) {
       Remember(id, std::move(e));
     } else {
@@ -328,27 +344,38 @@ std::uint64_t JobManager::StoredRunEvents(const std::string& id) {
 }
 
 void JobManager::Write(std::vector<storage::EventWriter::Item>* batch) {
-  std::lock_guard lock(mu_);
-  const storage::Status s =
-      db_->Transaction("writing " + std::to_string(batch->size()) + " events of running jobs", [&] {
-        for (const auto& item : *batch) {
-          if (!item.checkpoint) {
-            IngestLocked(item.job_id, item.event);
-            continue;
+  // A database locked by another connection (or a disk that does not answer within the busy
+  // timeout) holds the batch here, not lost: the runs go on until the writer's queue is full.
+  for (int attempt = 1;; ++attempt) {
+    std::unique_lock lock(mu_);
+    const storage::Status s = db_->Transaction(
+        "writing " + std::to_string(batch->size()) + " events of running jobs", [&] {
+          for (const auto& item : *batch) {
+            if (!item.checkpoint) {
+              IngestLocked(item.job_id, item.event);
+              continue;
+            }
+            // Behind every event before it: a resumed run makes none of those again.
+            if (storage::Status c = storage::CheckpointStore(db_).Put(
+                    item.job_id, last_seq_[item.job_id], item.checkpoint->simulated_time_s(),
+                    item.checkpoint->SerializeAsString());
+                !c.ok()) {
+              return c;
+            }
           }
-          // Behind every event before it: a resumed run makes none of those again.
-          if (storage::Status c = storage::CheckpointStore(db_).Put(
-                  item.job_id, last_seq_[item.job_id], item.checkpoint->simulated_time_s(),
-                  item.checkpoint->SerializeAsString());
-              !c.ok()) {
-            return c;
-          }
-        }
-        return storage::Status::Ok();
-      });
-  // Lost events of a job that has not ended are made again by its replay at the next start.
-  if (!s.ok()) spdlog::error("{}", s.message());
-  Publish(s.ok());
+          return storage::Status::Ok();
+        });
+    Publish(s.ok());
+    if (s.ok()) return;
+    if (s.code() != storage::Status::Code::kBusy || (stopping_ && attempt >= 3)) {
+      // Lost events of a job that has not ended are made again by its replay at the next start.
+      spdlog::error("{}", s.message());
+      return;
+    }
+    spdlog::warn("{} (attempt {}); trying again", s.message(), attempt);
+    lock.unlock();
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
 }
 
 void JobManager::Ingest(const std::string& id, const v1::JobEvent& e) {
@@ -378,18 +405,11 @@ void JobManager::IngestLocked(const std::string& id, const v1::JobEvent& e) {
       }
       storage::JobStore(db_).SetState(id, state, e.state().reason(), NowMs());
       if (Terminal(state)) {
-        v1::Job job;
-        if (storage::JobStore(db_).Get(id, &job).ok()) {
-          ended_.emplace_back(std::chrono::steady_clock::now(),
-                              job.progress() * job.spec().simulated_time_s());
-        }
         cancel_requested_.erase(id);
         handed_.erase(id);
         ended_in_slurm_.erase(id);
         storage::CheckpointStore(db_).Delete(id);  // ended: nothing to resume
       }
-      spdlog::info("job {} {}{}", id, storage::JobStateName(state),
-                   e.state().reason().empty() ? "" : ": " + e.state().reason());
       break;
     }
     default:
@@ -516,8 +536,8 @@ void JobManager::RunLocal(const std::string& id) {
 }
 
 grpc::Status JobManager::Get(const std::string& job_id, v1::Job* job) {
-  std::lock_guard lock(mu_);
-  return ToGrpc(storage::JobStore(db_).Get(job_id, job));
+  const Reading reading(this);
+  return ToGrpc(storage::JobStore(reading.db()).Get(job_id, job));
 }
 
 grpc::Status JobManager::List(const v1::ListJobsRequest& request, v1::ListJobsResponse* response) {
@@ -531,8 +551,8 @@ grpc::Status JobManager::List(const v1::ListJobsRequest& request, v1::ListJobsRe
   f.limit = size + 1;
   f.after_job_id = request.page_token();
   std::vector<v1::Job> jobs;
-  std::lock_guard lock(mu_);
-  if (storage::Status s = storage::JobStore(db_).List(f, &jobs); !s.ok()) return ToGrpc(s);
+  const Reading reading(this);
+  if (storage::Status s = storage::JobStore(reading.db()).List(f, &jobs); !s.ok()) return ToGrpc(s);
   for (int i = 0; i < static_cast<int>(jobs.size()) && i < size; ++i) {
     *response->add_jobs() = jobs[static_cast<size_t>(i)];
   }
@@ -575,10 +595,11 @@ grpc::Status JobManager::Cancel(const std::string& job_id, v1::Job* job) {
 }
 
 grpc::Status JobManager::Result(const std::string& job_id, v1::Result* result) {
-  std::lock_guard lock(mu_);
+  const Reading reading(this);
+  storage::Database* const db = reading.db();
   v1::Job job;
-  if (storage::Status s = storage::JobStore(db_).Get(job_id, &job); !s.ok()) return ToGrpc(s);
-  const storage::Status s = storage::ResultStore(db_).Get(job_id, result);
+  if (storage::Status s = storage::JobStore(db).Get(job_id, &job); !s.ok()) return ToGrpc(s);
+  const storage::Status s = storage::ResultStore(db).Get(job_id, result);
   if (s.code() == storage::Status::Code::kNotFound) {
     return {grpc::StatusCode::FAILED_PRECONDITION,
             "job " + job_id + " has no result (it is " + storage::JobStateName(job.state()) + ")"};
@@ -591,15 +612,16 @@ grpc::Status JobManager::History(const v1::GetWearHistoryRequest& request,
   if (request.wheel() == v1::WHEEL_UNSPECIFIED) {
     return {grpc::StatusCode::INVALID_ARGUMENT, "wheel: must be LF, RF, LR or RR"};
   }
-  std::lock_guard lock(mu_);
+  const Reading reading(this);
+  storage::Database* const db = reading.db();
   v1::Job job;
-  if (storage::Status s = storage::JobStore(db_).Get(request.job_id(), &job); !s.ok()) {
+  if (storage::Status s = storage::JobStore(db).Get(request.job_id(), &job); !s.ok()) {
     return ToGrpc(s);
   }
   std::vector<v1::ProfileSnapshot> snapshots;
-  if (storage::Status s = storage::SnapshotStore(db_).History(request.job_id(), request.wheel(),
-                                                              request.min_distance_m(),
-                                                              request.max_distance_m(), &snapshots);
+  if (storage::Status s = storage::SnapshotStore(db).History(request.job_id(), request.wheel(),
+                                                             request.min_distance_m(),
+                                                             request.max_distance_m(), &snapshots);
       !s.ok()) {
     return ToGrpc(s);
   }
@@ -611,11 +633,12 @@ grpc::Status JobManager::History(const v1::GetWearHistoryRequest& request,
 
 grpc::Status JobManager::TimeHistory(const std::string& job_id,
                                      std::vector<v1::HistoryChunk>* chunks) {
-  std::lock_guard lock(mu_);
+  const Reading reading(this);
+  storage::Database* const db = reading.db();
   v1::Job job;
-  if (storage::Status s = storage::JobStore(db_).Get(job_id, &job); !s.ok()) return ToGrpc(s);
+  if (storage::Status s = storage::JobStore(db).Get(job_id, &job); !s.ok()) return ToGrpc(s);
   std::vector<v1::JobEvent> events;
-  if (storage::Status s = storage::EventLog(db_).ReadOfType(job_id, "history", &events); !s.ok()) {
+  if (storage::Status s = storage::EventLog(db).ReadOfType(job_id, "history", &events); !s.ok()) {
     return ToGrpc(s);
   }
   if (events.empty()) {
@@ -747,17 +770,19 @@ grpc::Status JobManager::GetProfile(const std::string& name, v1::Profile* out) {
     *out = jobspec::ProfileToProto(*p);
     return grpc::Status::OK;
   }
-  std::lock_guard lock(mu_);
-  return ToGrpc(storage::ProfileStore(db_).Get(name, out));
+  const Reading reading(this);
+  storage::Database* const db = reading.db();
+  return ToGrpc(storage::ProfileStore(db).Get(name, out));
 }
 
 grpc::Status JobManager::ListProfiles(const v1::ListProfilesRequest& request,
                                       v1::ListProfilesResponse* response) {
   const int size = request.page_size() > 0 ? std::min(request.page_size(), 1000) : 100;
   std::vector<v1::Profile> found;
-  std::lock_guard lock(mu_);
+  const Reading reading(this);
+  storage::Database* const db = reading.db();
   if (storage::Status s =
-          storage::ProfileStore(db_).List(request.kind(), size + 1, request.page_token(), &found);
+          storage::ProfileStore(db).List(request.kind(), size + 1, request.page_token(), &found);
       !s.ok()) {
     return ToGrpc(s);
   }

@@ -53,7 +53,11 @@ struct JobManagerOptions {
 
 class JobManager {
  public:
-  JobManager(storage::Database* db, const JobManagerOptions& options);
+  // `reader`, when given, is a second connection to the same database for the read-only calls
+  // (jobs, results, histories, profiles): in WAL mode they then wait neither for the writer's
+  // commits nor for the manager's mutex.
+  JobManager(storage::Database* db, const JobManagerOptions& options,
+             storage::Database* reader = nullptr);
   ~JobManager();
   JobManager(const JobManager&) = delete;
   JobManager& operator=(const JobManager&) = delete;
@@ -145,7 +149,20 @@ class JobManager {
   // The queued or running job naming profile `name`, if any. Called with mu_ held.
   std::optional<std::string> JobUsingProfile(const std::string& name);
 
+  // The connection and lock of a read-only call, for the life of this guard.
+  class Reading {
+   public:
+    explicit Reading(JobManager* m);
+    storage::Database* db() const { return db_; }
+
+   private:
+    std::lock_guard<std::mutex> lock_;
+    storage::Database* db_;
+  };
+
   storage::Database* db_;
+  storage::Database* reader_;
+  std::mutex read_mu_;  // guards every use of reader_
   JobManagerOptions options_;
   std::mutex mu_;  // guards everything below and every use of db_
   std::condition_variable work_cv_;

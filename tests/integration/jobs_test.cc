@@ -8,6 +8,7 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sqlite3.h>
 
 #include "jobspec/jobspec.h"
 #include "tests/integration/process.h"
@@ -624,6 +625,80 @@ TEST_F(JobsTest, GoesOnFromItsCheckpointAfterKillNineAndAfterSigterm) {
   const std::string history = history_of(job);
   EXPECT_FALSE(history.empty());
   EXPECT_EQ(history_of(again), history);
+}
+
+// Another connection holding the database's write lock (as a backup tool might, or a disk that
+// does not answer) holds back only the writes: reads answer at once from the daemon's read
+// connection, the job's events wait in the writer (not lost), and once the lock is released the
+// job ends with every event in order.
+TEST_F(JobsTest, ALockedDatabaseHoldsBackOnlyTheWrites) {
+  const std::string done = Submit(QuickstartSpec()).job_id();
+  ASSERT_EQ(WatchAll(done).back().state().state(), v1::JOB_STATE_SUCCEEDED);
+  v1::JobSpec spec = QuickstartSpec();
+  spec.set_simulated_time_s(6);
+  const std::string job = Submit(spec).job_id();
+  {
+    grpc::ClientContext context;
+    v1::WatchJobRequest request;
+    request.set_job_id(job);
+    auto reader = stub_->WatchJob(&context, request);
+    v1::JobEvent e;
+    int progress = 0;
+    while (progress < 2 && reader->Read(&e)) progress += e.has_progress() ? 1 : 0;
+    ASSERT_EQ(progress, 2);
+    context.TryCancel();
+  }
+  sqlite3* lock = nullptr;
+  ASSERT_EQ(sqlite3_open((dir_.path() / "data" / "wheelwear.db").c_str(), &lock), SQLITE_OK);
+  sqlite3_busy_timeout(lock, 5000);
+  ASSERT_EQ(sqlite3_exec(lock, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);
+  const auto locked_at = std::chrono::steady_clock::now();
+  auto timed = [](auto call) {
+    const auto start = std::chrono::steady_clock::now();
+    const grpc::Status s = call();
+    EXPECT_TRUE(s.ok()) << s.error_message();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  double slowest_s = 0;
+  for (int i = 0; i < 5; ++i) {
+    slowest_s = std::max(slowest_s, timed([&] {
+                           grpc::ClientContext context;
+                           v1::GetJobRequest r;
+                           r.set_job_id(job);
+                           v1::Job j;
+                           return stub_->GetJob(&context, r, &j);
+                         }));
+    slowest_s = std::max(slowest_s, timed([&] {
+                           grpc::ClientContext context;
+                           v1::GetResultRequest r;
+                           r.set_job_id(done);
+                           v1::Result result;
+                           return stub_->GetResult(&context, r, &result);
+                         }));
+    slowest_s = std::max(slowest_s, timed([&] {
+                           grpc::ClientContext context;
+                           v1::GetWearHistoryRequest r;
+                           r.set_job_id(done);
+                           r.set_wheel(v1::WHEEL_LF);
+                           v1::WearHistory history;
+                           return stub_->GetWearHistory(&context, r, &history);
+                         }));
+    slowest_s = std::max(slowest_s, timed([&] {
+                           grpc::ClientContext context;
+                           v1::ListJobsRequest r;
+                           v1::ListJobsResponse jobs;
+                           return stub_->ListJobs(&context, r, &jobs);
+                         }));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
+  const double held_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - locked_at).count();
+  ASSERT_EQ(sqlite3_exec(lock, "ROLLBACK", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(lock);
+  EXPECT_GT(held_s, 1.5);
+  EXPECT_LT(slowest_s, 0.5);                  // none waited for the lock
+  const auto resumed = CheckResumedJob(job);  // seq without gaps, every snapshot, one result
+  EXPECT_TRUE(resumed.empty());
 }
 
 // With room for one event in the writer's queue, the runs outpace it: progress may be coalesced,
