@@ -37,6 +37,29 @@ struct Rig {
   std::unique_ptr<HalfCarModel> model;
 };
 
+// A rigid truck on no suspension: the lateral suspension, the centre plate's friction and
+// damping gone, the warp locked.
+void MakeRigidTruck(HalfCarParameters* p) {
+  p->lateral_stiffness_n_per_m = 0;
+  p->lateral_damping_n_s_per_m = 0;
+  p->centreplate_breakout_n_m = 0;
+  p->centreplate_damping_n_m_s_per_rad = 0;
+  p->warp_stiffness_n_m_per_rad = 1e9;
+  p->warp_damping_n_m_s_per_rad = 0;
+}
+
+// The kinematic (Klingel) wavelength of a bogie, 2 pi sqrt(e r0/lambda (1 + (f22/f11)(L/e)^2))
+// (Wickens, Fundamentals of Rail Vehicle Dynamics, 2003, section 3.3), with lambda = 0.05 (the
+// 1:20 taper), e and r0 from the contact table and f22/f11 = C22/C11 of Kalker's table for the
+// tread patch of the empty car (a/b about 1.3 at nu = 0.3: 0.91).
+double KlingelTruckWavelength(const Rig& rig, const HalfCarModel& model) {
+  const geometry::GeometryLookup g = rig.table.Lookup(0.0);
+  const double e = 0.5 * (g.left_arm_m + g.right_arm_m);
+  const double r0 = model.nominal_radius_m(0);
+  const double l = rig.setup.parameters.half_wheelbase_m;
+  return 2 * kPi * std::sqrt(e * r0 / 0.05 * (1 + 0.91 * l * l / (e * e)));
+}
+
 // The static load per wheel: half of a wheelset's share of the empty car, 6345.8 lb in the
 // thesis' Fig. 18 (its normal force for the full-slip example), which is 394.15 slug times the
 // thesis' g = 32.2 ft/s^2, halved.
@@ -63,20 +86,12 @@ TEST(HalfCar, AtRestOnPerfectTrackNothingMoves) {
   EXPECT_LT(run.summary().max_abs_lateral_front_m, 1e-15);
 }
 
-// A rigid truck rolling slowly: the kinematic (Klingel) wavelength of a bogie,
-// 2 pi sqrt(e r0/lambda (1 + (f22/f11)(L/e)^2)) (Wickens, Fundamentals of Rail Vehicle Dynamics,
-// 2003, section 3.3), with lambda = 0.05 (the 1:20 taper), e and r0 from the contact table and
-// f22/f11 = C22/C11 of Kalker's table for the patch. The step is small because the wheelsets'
-// spin mode is stiff at low speed (eigenvalue about 2 R^2 f11 / (I V), docs/model.md).
+// A rigid truck rolling slowly runs with the kinematic (Klingel) wavelength of a bogie. The step
+// is small because the wheelsets' spin mode is stiff at low speed (eigenvalue about
+// 2 R^2 f11 / (I V), docs/model.md).
 TEST(HalfCar, RigidTruckRollsWithItsKinematicWavelength) {
   Rig rig(3.0);
-  HalfCarParameters& p = rig.setup.parameters;
-  p.lateral_stiffness_n_per_m = 0;
-  p.lateral_damping_n_s_per_m = 0;
-  p.centreplate_breakout_n_m = 0;
-  p.centreplate_damping_n_m_s_per_rad = 0;
-  p.warp_stiffness_n_m_per_rad = 1e9;
-  p.warp_damping_n_m_s_per_rad = 0;
+  MakeRigidTruck(&rig.setup.parameters);
   HalfCarModel model(rig.setup, &rig.table, &rig.table, rig.alignment.get());
   DynamicsOptions options;
   options.time_step_s = 1e-4;
@@ -95,13 +110,7 @@ TEST(HalfCar, RigidTruckRollsWithItsKinematicWavelength) {
   }
   ASSERT_GE(crossings.size(), 3u);
   const double measured = crossings[2] - crossings[0];
-  const geometry::GeometryLookup g = rig.table.Lookup(0.0);
-  const double e = 0.5 * (g.left_arm_m + g.right_arm_m);
-  const double r0 = model.nominal_radius_m(0);
-  const double l = p.half_wheelbase_m;
-  // The tread patch of the empty car: a/b about 1.3 at nu = 0.3 gives C22/C11 = 0.91.
-  const double ratio = 0.91;
-  const double expected = 2 * kPi * std::sqrt(e * r0 / 0.05 * (1 + ratio * l * l / (e * e)));
+  const double expected = KlingelTruckWavelength(rig, model);
   EXPECT_NEAR(measured / expected, 1.0, 0.03) << measured << " vs " << expected;
 }
 
@@ -139,20 +148,10 @@ std::complex<double> KinematicMode(const Eigen::VectorXcd& eigenvalues) {
 // from the suspension, is nearly undamped at this speed.
 TEST(HalfCar, LinearisedRigidTruckHasKlingelsFrequency) {
   Rig rig(3.0);
-  HalfCarParameters& p = rig.setup.parameters;
-  p.lateral_stiffness_n_per_m = 0;
-  p.lateral_damping_n_s_per_m = 0;
-  p.centreplate_breakout_n_m = 0;
-  p.centreplate_damping_n_m_s_per_rad = 0;
-  p.warp_stiffness_n_m_per_rad = 1e9;
-  p.warp_damping_n_m_s_per_rad = 0;
+  MakeRigidTruck(&rig.setup.parameters);
   HalfCarModel model(rig.setup, &rig.table, &rig.table, rig.alignment.get());
   const std::complex<double> mode = KinematicMode(RestEigenvalues(model));
-  const geometry::GeometryLookup g = rig.table.Lookup(0.0);
-  const double e = 0.5 * (g.left_arm_m + g.right_arm_m);
-  const double r0 = model.nominal_radius_m(0);
-  const double l = p.half_wheelbase_m;
-  const double wavelength = 2 * kPi * std::sqrt(e * r0 / 0.05 * (1 + 0.91 * l * l / (e * e)));
+  const double wavelength = KlingelTruckWavelength(rig, model);
   EXPECT_NEAR(mode.imag() / (2 * kPi * 3.0 / wavelength), 1.0, 0.03) << mode;
   EXPECT_LT(std::abs(mode.real()) / std::abs(mode), 0.05) << mode;
 }
