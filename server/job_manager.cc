@@ -116,6 +116,15 @@ std::string LabelText(const nlohmann::json& v) {
 
 std::string NewJobId() { return NewId("j"); }
 
+// A snapshot event without its points (the event itself when it is no snapshot).
+std::shared_ptr<const v1::JobEvent> Light(const std::shared_ptr<const v1::JobEvent>& whole) {
+  if (!whole->has_snapshot()) return whole;
+  auto light = std::make_shared<v1::JobEvent>(*whole);
+  light->mutable_snapshot()->clear_y_m();
+  light->mutable_snapshot()->clear_z_m();
+  return light;
+}
+
 }  // namespace
 
 JobManager::JobManager(storage::Database* db, const JobManagerOptions& options,
@@ -294,9 +303,10 @@ void JobManager::Remember(const std::string& job_id, v1::JobEvent event) {
   }
   Recent& r = recent_[job_id];
   r.bytes += event.ByteSizeLong();
-  r.events.push_back(std::make_shared<const v1::JobEvent>(std::move(event)));
+  auto whole = std::make_shared<const v1::JobEvent>(std::move(event));
+  r.events.emplace_back(whole, Light(whole));
   while (r.events.size() > kRecentEvents || (r.bytes > kRecentBytes && r.events.size() > 1)) {
-    r.bytes -= r.events.front()->ByteSizeLong();
+    r.bytes -= r.events.front().first->ByteSizeLong();
     r.events.pop_front();
   }
 }
@@ -651,8 +661,8 @@ grpc::Status JobManager::TimeHistory(const std::string& job_id,
 }
 
 grpc::Status JobManager::Events(const std::string& job_id, std::uint64_t after,
-                                std::chrono::milliseconds wait, std::vector<EventPtr>* events,
-                                bool* ended) {
+                                std::chrono::milliseconds wait, bool light,
+                                std::vector<EventPtr>* events, bool* ended) {
   std::unique_lock lock(mu_);
   *ended = false;
   const auto deadline = std::chrono::steady_clock::now() + wait;
@@ -667,9 +677,9 @@ grpc::Status JobManager::Events(const std::string& job_id, std::uint64_t after,
     }
     // Recent events from memory when they reach back far enough, else from storage.
     if (const auto r = recent_.find(job_id); r != recent_.end() && !r->second.events.empty() &&
-                                             r->second.events.front()->seq() <= after + 1) {
-      for (const auto& e : r->second.events) {
-        if (e->seq() > after && events->size() < 500) events->push_back(e);
+                                             r->second.events.front().first->seq() <= after + 1) {
+      for (const auto& [whole, thin] : r->second.events) {
+        if (whole->seq() > after && events->size() < 500) events->push_back(light ? thin : whole);
       }
       if (!events->empty()) return grpc::Status::OK;
     } else {
@@ -678,7 +688,10 @@ grpc::Status JobManager::Events(const std::string& job_id, std::uint64_t after,
           !s.ok()) {
         return ToGrpc(s);
       }
-      for (auto& e : stored) events->push_back(std::make_shared<const v1::JobEvent>(std::move(e)));
+      for (auto& e : stored) {
+        auto whole = std::make_shared<const v1::JobEvent>(std::move(e));
+        events->push_back(light ? Light(whole) : whole);
+      }
     }
     if (!events->empty()) return grpc::Status::OK;
     v1::Job job;

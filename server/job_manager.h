@@ -76,11 +76,12 @@ class JobManager {
   // the run has ended).
   grpc::Status TimeHistory(const std::string& job_id, std::vector<v1::HistoryChunk>* chunks);
   // Events after `after_seq`, waiting up to `wait` for some; `ended` when the job has ended and
-  // every event of it has been returned.
+  // every event of it has been returned. `light`: snapshots without their points.
   // The events are shared, not copied: a watcher holds the lock only to take pointers.
   using EventPtr = std::shared_ptr<const v1::JobEvent>;
   grpc::Status Events(const std::string& job_id, std::uint64_t after_seq,
-                      std::chrono::milliseconds wait, std::vector<EventPtr>* events, bool* ended);
+                      std::chrono::milliseconds wait, bool light, std::vector<EventPtr>* events,
+                      bool* ended);
   // Removes an ended job with its events, snapshots and result (FAILED_PRECONDITION while it runs).
   grpc::Status Delete(const std::string& job_id);
 
@@ -174,12 +175,13 @@ class JobManager {
   std::map<std::string, std::uint64_t> last_seq_;
   // The most recent events of each job that has not ended, for watchers to read without the
   // database (at most kRecentEvents events and kRecentBytes per job); older ones come from
-  // storage. Events join only once committed: those of an open transaction wait in
-  // uncommitted_ until Publish.
-  static constexpr size_t kRecentEvents = 256;
-  static constexpr size_t kRecentBytes = 1 << 20;
+  // storage. Each is kept whole and, for a snapshot, also without its points (made once for
+  // every watcher that asks so). Events join only once committed: those of an open transaction
+  // wait in uncommitted_ until Publish.
+  static constexpr size_t kRecentEvents = 1024;
+  static constexpr size_t kRecentBytes = 4 << 20;
   struct Recent {
-    std::deque<EventPtr> events;
+    std::deque<std::pair<EventPtr, EventPtr>> events;  // whole, light
     size_t bytes = 0;
   };
   std::map<std::string, Recent> recent_;

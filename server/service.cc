@@ -106,21 +106,12 @@ grpc::Status WheelwearService::WatchJob(grpc::ServerContext* context,
     std::vector<JobManager::EventPtr> events;
     bool ended = false;
     if (grpc::Status s = jobs_->Events(request->job_id(), after, std::chrono::milliseconds(500),
-                                       &events, &ended);
+                                       request->omit_profile_points(), &events, &ended);
         !s.ok()) {
       return s;
     }
     for (const auto& e : events) {
-      bool written;
-      if (request->omit_profile_points() && e->has_snapshot()) {
-        v1::JobEvent light = *e;
-        light.mutable_snapshot()->clear_y_m();
-        light.mutable_snapshot()->clear_z_m();
-        written = writer->Write(light);
-      } else {
-        written = writer->Write(*e);
-      }
-      if (!written) return {grpc::StatusCode::CANCELLED, "the watcher went away"};
+      if (!writer->Write(*e)) return {grpc::StatusCode::CANCELLED, "the watcher went away"};
       after = e->seq();
     }
     if (ended) return grpc::Status::OK;
