@@ -28,12 +28,8 @@ void BM_SubmitJobWithWatchers(benchmark::State& state) {
   const auto dir = TempData("submit");
   const wheelwear::server::DaemonConfig config = LoopbackDaemon(dir, 1);
   wheelwear::server::Daemon daemon;
-  std::string error;
-  if (!daemon.Start(config, &error)) {
-    state.SkipWithError(error.c_str());
-    return;
-  }
-  auto stub = wheelwear::bench::LoopbackStub(daemon.port());
+  auto stub = wheelwear::bench::StartDaemon(state, config, &daemon);
+  if (stub == nullptr) return;
   v1::Job running;
   {
     v1::SubmitJobRequest request;
@@ -93,12 +89,8 @@ void BM_JobRunTimeWithWatchers(benchmark::State& state) {
     dir = TempData("run");
     const wheelwear::server::DaemonConfig config = LoopbackDaemon(dir, 1);
     wheelwear::server::Daemon daemon;
-    std::string error;
-    if (!daemon.Start(config, &error)) {
-      state.SkipWithError(error.c_str());
-      return;
-    }
-    auto stub = wheelwear::bench::LoopbackStub(daemon.port());
+    auto stub = wheelwear::bench::StartDaemon(state, config, &daemon);
+    if (stub == nullptr) return;
     v1::SubmitJobRequest request;
     *request.mutable_spec() = QuickSpec(4);
     request.mutable_spec()->mutable_wear()->set_scale_factor(0.03);

@@ -8,9 +8,11 @@
 #include <memory>
 #include <string>
 
+#include <benchmark/benchmark.h>
 #include <grpcpp/grpcpp.h>
 
 #include "server/config.h"
+#include "server/daemon.h"
 #include "wheelwear/v1/job.pb.h"
 #include "wheelwear/v1/service.grpc.pb.h"
 
@@ -49,6 +51,18 @@ inline server::DaemonConfig LoopbackDaemon(const std::filesystem::path& data_dir
 inline std::unique_ptr<wheelwear::v1::Wheelwear::Stub> LoopbackStub(int port) {
   return wheelwear::v1::Wheelwear::NewStub(
       grpc::CreateChannel("127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials()));
+}
+
+// Starts `daemon` with `config` and returns a client of it; null (the benchmark skipped with the
+// reason) when it does not start.
+inline std::unique_ptr<wheelwear::v1::Wheelwear::Stub> StartDaemon(
+    benchmark::State& state, const server::DaemonConfig& config, server::Daemon* daemon) {
+  std::string error;
+  if (!daemon->Start(config, &error)) {
+    state.SkipWithError(error.c_str());
+    return nullptr;
+  }
+  return LoopbackStub(daemon->port());
 }
 
 }  // namespace wheelwear::bench

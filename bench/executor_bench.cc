@@ -40,12 +40,8 @@ void BM_SweepOf20(benchmark::State& state, const std::string& executor) {
     config.executor = executor;
     config.slurm.worker_binary = WHEELWEARD_BINARY;
     wheelwear::server::Daemon daemon;
-    std::string error;
-    if (!daemon.Start(config, &error)) {
-      state.SkipWithError(error.c_str());
-      return;
-    }
-    auto stub = wheelwear::bench::LoopbackStub(daemon.port());
+    auto stub = wheelwear::bench::StartDaemon(state, config, &daemon);
+    if (stub == nullptr) return;
     v1::SubmitSweepRequest request;
     *request.mutable_base() = QuickSpec(0.5);
     auto* p = request.add_parameters();

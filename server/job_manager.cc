@@ -303,8 +303,7 @@ void JobManager::Remember(const std::string& job_id, v1::JobEvent event) {
   }
   Recent& r = recent_[job_id];
   r.bytes += event.ByteSizeLong();
-  auto whole = std::make_shared<const v1::JobEvent>(std::move(event));
-  r.events.emplace_back(whole, Light(whole));
+  r.events.emplace_back(std::make_shared<const v1::JobEvent>(std::move(event)), nullptr);
   while (r.events.size() > kRecentEvents || (r.bytes > kRecentBytes && r.events.size() > 1)) {
     r.bytes -= r.events.front().first->ByteSizeLong();
     r.events.pop_front();
@@ -444,11 +443,8 @@ void JobManager::Work() {
       if (stopping_) return;
       id = queue_.front();
       queue_.pop_front();
-      ++running_;
     }
     RunLocal(id);
-    std::lock_guard lock(mu_);
-    --running_;
   }
 }
 
@@ -456,8 +452,8 @@ void JobManager::RunLocal(const std::string& id) {
   v1::Job job;
   simulation::Case c;
   std::uint64_t stored = 0;  // run_index of the last event a replay reproduces and does not store
-  std::optional<v1::EngineCheckpoint> resume;  // a replay's checkpoint, when it has one
-  simulation::Checkpoint scratch;              // to check that it fits the case
+  std::optional<simulation::Checkpoint> resume;  // a replay's checkpoint, when it has one
+  std::uint64_t resume_run_index = 0;
   bool replay = false;
   // Runnable: queued, or interrupted and to be replayed.
   auto runnable = [&] {
@@ -485,9 +481,11 @@ void JobManager::RunLocal(const std::string& id) {
       std::uint64_t seq = 0;
       double t = 0;
       std::string state;
+      simulation::Checkpoint parsed;
       if (storage::CheckpointStore(db_).Get(id, &seq, &t, &state).ok() &&
-          cp.ParseFromString(state) && CheckpointFromProto(cp, c, &scratch)) {
-        resume = std::move(cp);
+          cp.ParseFromString(state) && CheckpointFromProto(cp, c, &parsed)) {
+        resume = std::move(parsed);
+        resume_run_index = cp.run_index();
         char text[160];
         std::snprintf(text, sizeof text,
                       "resumed after the daemon stopped: going on from its checkpoint at t = "
@@ -507,7 +505,10 @@ void JobManager::RunLocal(const std::string& id) {
   // progress report, where it stops with a checkpoint.
   bool shutting_down = false;
   JobCheckpoints checkpoints;
-  if (resume) checkpoints.resume = &*resume;
+  if (resume) {
+    checkpoints.resume = &*resume;
+    checkpoints.resume_run_index = resume_run_index;
+  }
   auto last_checkpoint = std::chrono::steady_clock::now();
   checkpoints.due = [&] {
     const auto now = std::chrono::steady_clock::now();
@@ -678,8 +679,10 @@ grpc::Status JobManager::Events(const std::string& job_id, std::uint64_t after,
     // Recent events from memory when they reach back far enough, else from storage.
     if (const auto r = recent_.find(job_id); r != recent_.end() && !r->second.events.empty() &&
                                              r->second.events.front().first->seq() <= after + 1) {
-      for (const auto& [whole, thin] : r->second.events) {
-        if (whole->seq() > after && events->size() < 500) events->push_back(light ? thin : whole);
+      for (auto& [whole, thin] : r->second.events) {
+        if (whole->seq() <= after || events->size() >= 500) continue;
+        if (light && thin == nullptr) thin = Light(whole);  // once, for every light watcher
+        events->push_back(light ? thin : whole);
       }
       if (!events->empty()) return grpc::Status::OK;
     } else {
@@ -1216,16 +1219,6 @@ grpc::Status JobManager::Status(v1::ServerStatus* status) {
   ws->set_coalesced(w.coalesced);
   ws->set_producers_wait_s(w.waited_s);
   return grpc::Status::OK;
-}
-
-size_t JobManager::queue_length() {
-  std::lock_guard lock(mu_);
-  return queue_.size();
-}
-
-int JobManager::running() {
-  std::lock_guard lock(mu_);
-  return running_;
 }
 
 }  // namespace wheelwear::server

@@ -110,8 +110,6 @@ class JobManager {
   void Shutdown();
 
   grpc::Status Status(v1::ServerStatus* status);
-  size_t queue_length();
-  int running();
 
  private:
   bool UsesSlurm() const { return options_.executor == "slurm"; }
@@ -175,20 +173,19 @@ class JobManager {
   std::map<std::string, std::uint64_t> last_seq_;
   // The most recent events of each job that has not ended, for watchers to read without the
   // database (at most kRecentEvents events and kRecentBytes per job); older ones come from
-  // storage. Each is kept whole and, for a snapshot, also without its points (made once for
-  // every watcher that asks so). Events join only once committed: those of an open transaction
-  // wait in uncommitted_ until Publish.
+  // storage. Each is kept whole and, once a watcher asks for it so, without a snapshot's points
+  // (made once for every such watcher). Events join only once committed: those of an open
+  // transaction wait in uncommitted_ until Publish.
   static constexpr size_t kRecentEvents = 1024;
   static constexpr size_t kRecentBytes = 4 << 20;
   struct Recent {
-    std::deque<std::pair<EventPtr, EventPtr>> events;  // whole, light
+    std::deque<std::pair<EventPtr, EventPtr>> events;  // whole, light (null until asked for)
     size_t bytes = 0;
   };
   std::map<std::string, Recent> recent_;
   std::vector<std::pair<std::string, v1::JobEvent>> uncommitted_;
   // Interrupted local jobs to replay, with the number of their run's events already stored.
   std::map<std::string, std::uint64_t> replay_;
-  int running_ = 0;
   bool stopping_ = false;
   std::vector<std::thread> workers_;
   // Slurm executor: jobs handed over and not ended, and when each was first seen ended in Slurm

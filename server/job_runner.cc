@@ -23,8 +23,8 @@ void Set(Field* f, const std::vector<double>& v) {
 
 v1::EngineCheckpoint CheckpointToProto(const simulation::Checkpoint& cp) {
   v1::EngineCheckpoint p;
-  p.set_steps(cp.steps);
   const vehicle::DynamicsRun::Saved& d = cp.dynamics;
+  p.set_steps(d.step);
   p.mutable_x()->Assign(d.x.begin(), d.x.end());
   p.set_flange_front_steps(d.flange_front);
   p.set_flange_rear_steps(d.flange_rear);
@@ -51,16 +51,16 @@ v1::EngineCheckpoint CheckpointToProto(const simulation::Checkpoint& cp) {
     pw->set_changes(s.changes);
     pw->set_sliding_distance_m(cp.sliding_distance_m[w]);
   }
-  for (const auto& wheelset : cp.table_wheels) {
+  for (const auto& wheelset : cp.tables.wheels) {
     for (const profile::Profile& side : wheelset) {
       auto* t = p.add_table_wheels();
       Set(t->mutable_y_m(), side.y_m);
       Set(t->mutable_z_m(), side.z_m);
     }
   }
-  p.add_rebuilt_s(cp.rebuilt_s[0]);
-  p.add_rebuilt_s(cp.rebuilt_s[1]);
-  p.set_stale(static_cast<std::uint32_t>(cp.stale));
+  p.add_rebuilt_s(cp.tables.rebuilt_s[0]);
+  p.add_rebuilt_s(cp.tables.rebuilt_s[1]);
+  p.set_stale(static_cast<std::uint32_t>(cp.tables.stale));
   return p;
 }
 
@@ -68,7 +68,6 @@ bool CheckpointFromProto(const v1::EngineCheckpoint& p, const simulation::Case& 
                          simulation::Checkpoint* cp) {
   vehicle::DynamicsRun::Saved& d = cp->dynamics;
   if (p.x_size() != static_cast<int>(d.x.size())) return false;
-  cp->steps = p.steps();
   std::copy(p.x().begin(), p.x().end(), d.x.begin());
   d.step = p.steps();
   d.flange_front = p.flange_front_steps();
@@ -100,15 +99,17 @@ bool CheckpointFromProto(const v1::EngineCheckpoint& p, const simulation::Case& 
     s.changes = pw.changes();
     cp->sliding_distance_m[w] = pw.sliding_distance_m();
     const auto& t = p.table_wheels(w);
-    profile::Profile& table = cp->table_wheels[w / 2][w % 2];
-    table = c.wheel;
-    table.y_m = Vec(t.y_m());
-    table.z_m = Vec(t.z_m());
-    if (table.y_m.empty()) table = profile::Profile{};
+    profile::Profile& table = cp->tables.wheels[w / 2][w % 2];
+    table = {};  // no points: the case's new wheel
+    if (t.y_m_size() > 0) {
+      table = c.wheel;
+      table.y_m = Vec(t.y_m());
+      table.z_m = Vec(t.z_m());
+    }
   }
-  cp->rebuilt_s[0] = p.rebuilt_s(0);
-  cp->rebuilt_s[1] = p.rebuilt_s(1);
-  cp->stale = static_cast<int>(p.stale());
+  cp->tables.rebuilt_s[0] = p.rebuilt_s(0);
+  cp->tables.rebuilt_s[1] = p.rebuilt_s(1);
+  cp->tables.stale = static_cast<int>(p.stale());
   return true;
 }
 
@@ -155,13 +156,13 @@ JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& run_sink,
     if (!sink(std::move(e))) stopped_by_sink = true;
   };
   simulation::Checkpointing engine;
-  simulation::Checkpoint resume;
-  if (checkpoints.resume != nullptr && CheckpointFromProto(*checkpoints.resume, c, &resume)) {
-    engine.resume = &resume;
-    run_index = checkpoints.resume->run_index();
-    reported_t = checkpoints.resume->simulated_time_s();
-    if (resume.wear) {
-      for (int w = 0; w < 4; ++w) changes[w] = static_cast<std::uint32_t>(resume.wheels[w].changes);
+  if (const simulation::Checkpoint* resume = checkpoints.resume; resume != nullptr) {
+    engine.resume = resume;
+    run_index = checkpoints.resume_run_index;
+    reported_t = resume->dynamics.summary.simulated_time_s;
+    if (resume->wear) {
+      for (int w = 0; w < 4; ++w)
+        changes[w] = static_cast<std::uint32_t>(resume->wheels[w].changes);
     }
   }
   if (checkpoints.due && checkpoints.save) {

@@ -27,11 +27,13 @@ struct JobRunOutcome {
 
 // Checkpoints of a run: `due` is asked after each progress report (also after the one the sink
 // refused, which stops the run), `save` gets the state with the run_index of the last event
-// before it; `resume` goes on from a stored one.
+// before it; `resume` goes on from a stored one (read by CheckpointFromProto), whose last event
+// before it was `resume_run_index`.
 struct JobCheckpoints {
   std::function<bool()> due;
   std::function<void(wheelwear::v1::EngineCheckpoint)> save;
-  const wheelwear::v1::EngineCheckpoint* resume = nullptr;
+  const simulation::Checkpoint* resume = nullptr;
+  std::uint64_t resume_run_index = 0;
 };
 
 JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& sink,

@@ -7,24 +7,19 @@ EventWriter::EventWriter(Commit commit, EventWriterOptions options)
 
 EventWriter::~EventWriter() { Stop(); }
 
-size_t EventWriter::Bytes(const Item& item) {
-  return item.checkpoint ? item.checkpoint->ByteSizeLong() : item.event.ByteSizeLong();
-}
-
 std::uint64_t EventWriter::Append(std::string job_id, v1::JobEvent event) {
-  Item item{std::move(job_id), std::move(event), nullptr, 0};
-  const size_t bytes = Bytes(item);
-  return Add(std::move(item), bytes);
+  const size_t bytes = event.ByteSizeLong();
+  return Add({std::move(job_id), std::move(event), nullptr, 0, bytes});
 }
 
 std::uint64_t EventWriter::Append(std::string job_id,
                                   std::shared_ptr<const v1::EngineCheckpoint> checkpoint) {
-  Item item{std::move(job_id), {}, std::move(checkpoint), 0};
-  const size_t bytes = Bytes(item);
-  return Add(std::move(item), bytes);
+  const size_t bytes = checkpoint->ByteSizeLong();
+  return Add({std::move(job_id), {}, std::move(checkpoint), 0, bytes});
 }
 
-std::uint64_t EventWriter::Add(Item item, size_t bytes) {
+std::uint64_t EventWriter::Add(Item item) {
+  const size_t bytes = item.bytes;
   std::unique_lock lock(mu_);
   ++stats_.appended;
   if (stopped_) {
@@ -44,8 +39,9 @@ std::uint64_t EventWriter::Add(Item item, size_t bytes) {
     for (auto it = queue_.rbegin(); it != queue_.rend(); ++it) {
       if (it->job_id != item.job_id) continue;
       if (!it->event.has_progress()) break;  // a snapshot or more follows: keep the order
-      queued_bytes_ = queued_bytes_ - Bytes(*it) + bytes;
+      queued_bytes_ = queued_bytes_ - it->bytes + bytes;
       it->event = std::move(item.event);
+      it->bytes = bytes;
       ++stats_.coalesced;
       return it->ticket;
     }
@@ -81,7 +77,7 @@ void EventWriter::Run() {
     }
     std::vector<Item> batch;
     while (!queue_.empty() && batch.size() < options_.max_batch_events) {
-      queued_bytes_ -= Bytes(queue_.front());
+      queued_bytes_ -= queue_.front().bytes;
       batch.push_back(std::move(queue_.front()));
       queue_.pop_front();
     }

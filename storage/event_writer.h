@@ -51,6 +51,7 @@ class EventWriter {
     wheelwear::v1::JobEvent event;  // unless it is a checkpoint
     std::shared_ptr<const wheelwear::v1::EngineCheckpoint> checkpoint;
     std::uint64_t ticket = 0;  // the order of appending, from 1
+    size_t bytes = 0;          // serialized, counted against the bound
   };
   // Writes one batch (in queue order); called on the writer's thread, one batch at a time.
   using Commit = std::function<void(std::vector<Item>* batch)>;
@@ -75,8 +76,7 @@ class EventWriter {
 
  private:
   void Run();
-  std::uint64_t Add(Item item, size_t bytes);
-  static size_t Bytes(const Item& item);
+  std::uint64_t Add(Item item);
 
   Commit commit_;
   EventWriterOptions options_;

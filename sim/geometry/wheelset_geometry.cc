@@ -449,8 +449,10 @@ GeometryLookup ContactTable::Lookup(double y_w) const {
   const double q = std::clamp((y_w - y_min_) / step_, 0.0, static_cast<double>(lookup_.size() - 1));
   size_t k = static_cast<size_t>(q);
   if (k + 1 >= lookup_.size()) k = lookup_.size() - 2;
-  Ensure(k);
-  Ensure(k + 1);
+  if (source_ != nullptr) {  // one test on a full table's path
+    Ensure(k);
+    Ensure(k + 1);
+  }
   const double t = q - static_cast<double>(k);
   const GeometryLookup& a = lookup_[k];
   const GeometryLookup& b = lookup_[k + 1];

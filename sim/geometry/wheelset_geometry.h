@@ -104,8 +104,9 @@ class ContactTable {
  private:
   friend class WheelsetGeometry;
   static constexpr size_t kBlockRows = 16;
+  // A lazy table's row `row` made (its block and those inside it).
   void Ensure(size_t row) const {
-    if (source_ != nullptr && !ready_[row / kBlockRows]) MakeBlock(row / kBlockRows);
+    if (!ready_[row / kBlockRows]) MakeBlock(row / kBlockRows);
   }
   void MakeBlock(size_t block) const;
   std::vector<GeometryRow> rows_;

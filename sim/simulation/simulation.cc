@@ -125,19 +125,19 @@ class WearProcess {
 CaseResult RunCase(const Case& c, const ProgressCallback& progress, double progress_interval_s,
                    const SnapshotCallback& snapshot, const Checkpointing& checkpointing) {
   const Checkpoint* resume = checkpointing.resume;
+  const bool resume_wear = resume != nullptr && resume->wear && !c.dynamics_only;
   geometry::GeometryOptions options = c.geometry;
   options.flange_onsets = false;  // informational only; not needed to run
   geometry::WheelsetGeometry front(c.wheel, c.wheel, c.rail, c.rail, c.track, options);
   geometry::WheelsetGeometry rear(c.wheel, c.wheel, c.rail, c.rail, c.track, options);
   geometry::WheelsetGeometry* geometry[2] = {&front, &rear};
   // Resumed: each table is built again from the profiles it was built from.
-  if (resume != nullptr && resume->wear) {
-    for (int w = 0; w < 2; ++w) {
-      for (int side = 0; side < 2; ++side) {
-        if (!resume->table_wheels[w][side].y_m.empty()) {
-          geometry[w]->SetWheel(side == 0, resume->table_wheels[w][side]);
-        }
-      }
+  TableState state;  // the wheel profiles are kept only to save them
+  if (resume_wear) state = resume->tables;
+  for (int w = 0; w < 2; ++w) {
+    for (int side = 0; side < 2; ++side) {
+      const profile::Profile& p = state.wheels[w][side];
+      if (!p.y_m.empty()) geometry[w]->SetWheel(side == 0, p);
     }
   }
   geometry::ContactTable tables[2] = {front.LazyTable(), rear.LazyTable()};
@@ -151,52 +151,38 @@ CaseResult RunCase(const Case& c, const ProgressCallback& progress, double progr
   std::unique_ptr<WearProcess> wear;
   if (!c.dynamics_only) {
     wear = std::make_unique<WearProcess>(c, &front, &rear, &result, snapshot,
-                                         resume != nullptr && resume->wear ? resume : nullptr);
+                                         resume_wear ? resume : nullptr);
+    // Profiles changed since their table: the geometry has them for the next rebuild.
+    for (int w = 0; w < 2; ++w) {
+      if ((state.stale & (1 << w)) == 0) continue;
+      geometry[w]->SetWheel(true, wear->profile(2 * w));
+      geometry[w]->SetWheel(false, wear->profile(2 * w + 1));
+    }
   }
+  if (resume != nullptr) run.Resume(resume->dynamics);
   const long every = std::max(1L, std::lround(progress_interval_s / c.dynamics.time_step_s));
   const bool saving = checkpointing.due && checkpointing.save;
   const double ds = c.vehicle.speed_m_per_s * c.dynamics.time_step_s;
-  long steps = 0;
   bool cancelled = false;
-  int stale = 0;                       // wheelsets whose profiles changed since their table
-  double rebuilt[2] = {-1e30, -1e30};  // when each table was last rebuilt
-  // The wheel profiles of each table, kept only to save them.
-  profile::Profile table_wheels[2][2];
-  if (resume != nullptr) {
-    steps = resume->steps;
-    if (wear && resume->wear) {
-      stale = resume->stale;
-      for (int w = 0; w < 2; ++w) {
-        rebuilt[w] = resume->rebuilt_s[w];
-        for (int side = 0; side < 2; ++side) table_wheels[w][side] = resume->table_wheels[w][side];
-        // Profiles changed since the table: the geometry has them for the next rebuild.
-        if ((stale & (1 << w)) != 0) {
-          geometry[w]->SetWheel(true, wear->profile(2 * w));
-          geometry[w]->SetWheel(false, wear->profile(2 * w + 1));
-        }
-      }
-    }
-    run.Resume(resume->dynamics);
-  }
   while (!run.done()) {
     run.Step();
     if (wear) {
       // Once per accepted step: the work of the step just taken, distributed by the contact
       // state at its end; a changed profile rebuilds its wheelset's table and the run goes on.
-      stale |= wear->Accumulate(run.snapshot(), run.time(), ds);
+      state.stale |= wear->Accumulate(run.snapshot(), run.time(), ds);
       bool refreshed = false;
       for (int w = 0; w < 2; ++w) {
-        if ((stale & (1 << w)) == 0 ||
-            run.time() - rebuilt[w] < c.geometry_refresh_interval_s - 1e-12) {
+        if ((state.stale & (1 << w)) == 0 ||
+            run.time() - state.rebuilt_s[w] < c.geometry_refresh_interval_s - 1e-12) {
           continue;
         }
         tables[w] = geometry[w]->LazyTable();
-        rebuilt[w] = run.time();
-        stale &= ~(1 << w);
+        state.rebuilt_s[w] = run.time();
+        state.stale &= ~(1 << w);
         refreshed = true;
         if (saving) {
-          table_wheels[w][0] = wear->profile(2 * w);
-          table_wheels[w][1] = wear->profile(2 * w + 1);
+          state.wheels[w][0] = wear->profile(2 * w);
+          state.wheels[w][1] = wear->profile(2 * w + 1);
         }
       }
       if (refreshed) {
@@ -204,23 +190,17 @@ CaseResult RunCase(const Case& c, const ProgressCallback& progress, double progr
         run.Refresh();
       }
     }
-    ++steps;
-    if (progress && steps % every == 0 &&
-        !progress(run.time(), run.time() / c.dynamics.simulated_time_s)) {
+    const bool report = run.step() % every == 0;
+    if (report && progress && !progress(run.time(), run.time() / c.dynamics.simulated_time_s)) {
       cancelled = true;
     }
     // Also when cancelled: a run stopped by its owner's shutdown goes on from here later.
-    if (saving && steps % every == 0 && !run.done() && checkpointing.due(run.time())) {
+    if (report && saving && !run.done() && checkpointing.due(run.time())) {
       Checkpoint cp;
-      cp.steps = steps;
       cp.dynamics = run.Save();
       if (wear) {
         wear->Save(&cp);
-        cp.stale = stale;
-        for (int w = 0; w < 2; ++w) {
-          cp.rebuilt_s[w] = rebuilt[w];
-          for (int side = 0; side < 2; ++side) cp.table_wheels[w][side] = table_wheels[w][side];
-        }
+        cp.tables = state;
       }
       checkpointing.save(cp);
     }

@@ -65,17 +65,21 @@ struct CaseResult {
 // The state of a run at the end of one accepted step, from which RunCase goes on exactly as the
 // run it was taken from would have (the daemon's checkpoints: resuming after a crash without
 // computing again what was computed).
-struct Checkpoint {
-  long steps = 0;  // accepted steps
-  vehicle::DynamicsRun::Saved dynamics;
-  bool wear = false;  // the rest is for wear runs
-  wear::WheelWear::State wheels[4];
-  double sliding_distance_m[4] = {0, 0, 0, 0};
-  // The wheel profiles (left, right) each wheelset's contact table was built from, when, and the
-  // wheelsets whose profiles changed since (bit 0 front, bit 1 rear).
-  profile::Profile table_wheels[2][2];
+// The wheel profiles (left, right) each wheelset's contact table was built from (no points: the
+// case's new wheel), when, and the wheelsets whose profiles changed since (bit 0 front, bit 1
+// rear).
+struct TableState {
+  profile::Profile wheels[2][2];
   double rebuilt_s[2] = {-1e30, -1e30};
   int stale = 0;
+};
+
+struct Checkpoint {
+  vehicle::DynamicsRun::Saved dynamics;  // its step counts the accepted steps
+  bool wear = false;                     // the rest is for wear runs
+  wear::WheelWear::State wheels[4];
+  double sliding_distance_m[4] = {0, 0, 0, 0};
+  TableState tables;
 };
 
 using CheckpointCallback = std::function<void(const Checkpoint&)>;

@@ -60,6 +60,7 @@ class DynamicsRun {
   // One accepted step. Before it, `snapshot()` describes the state at time().
   void Step();
   double time() const { return t_; }
+  long step() const { return step_; }  // accepted steps
   const State& state() const { return x_; }
   const Snapshot& snapshot() const { return snapshot_; }
   const TimeHistory& history() const { return history_; }

@@ -145,7 +145,7 @@ std::complex<double> KinematicMode(const Eigen::VectorXcd& eigenvalues) {
 
 // The rigid truck of the test above, linearised: its kinematic eigenvalue oscillates at
 // 2 pi V / (Klingel's truck wavelength) (the same closed form and inputs) and, without damping
-// from the suspension, is nearly undamped at this speed.
+// from the suspension, is nearly undamped at this low speed.
 TEST(HalfCar, LinearisedRigidTruckHasKlingelsFrequency) {
   Rig rig(3.0);
   MakeRigidTruck(&rig.setup.parameters);
@@ -153,7 +153,9 @@ TEST(HalfCar, LinearisedRigidTruckHasKlingelsFrequency) {
   const std::complex<double> mode = KinematicMode(RestEigenvalues(model));
   const double wavelength = KlingelTruckWavelength(rig, model);
   EXPECT_NEAR(mode.imag() / (2 * kPi * 3.0 / wavelength), 1.0, 0.03) << mode;
-  EXPECT_LT(std::abs(mode.real()) / std::abs(mode), 0.05) << mode;
+  // Klingel's motion is the creep-dominated limit, an undamped oscillation; the inertias add a
+  // damping that vanishes with the speed (0.13 % of critical here).
+  EXPECT_LT(std::abs(mode.real()) / std::abs(mode), 0.01) << mode;
 }
 
 // The empty car on its suspension, its centre plate slipping freely (breakout 0: the thesis'

@@ -150,12 +150,12 @@ TEST(Wear, ResumedFromACheckpointGoesOnExactlyAsTheUninterruptedRun) {
   int stale = 0;
   for (const Checkpoint& cp : saved) {
     for (const auto& w : cp.wheels) changed += w.changes;
-    stale += cp.stale != 0 ? 1 : 0;
+    stale += cp.tables.stale != 0 ? 1 : 0;
   }
   ASSERT_GT(changed, 0);
   ASSERT_GT(stale, 0);
   for (const Checkpoint& cp : saved) {
-    SCOPED_TRACE("resumed at step " + std::to_string(cp.steps));
+    SCOPED_TRACE("resumed at step " + std::to_string(cp.dynamics.step));
     Checkpointing resume;
     resume.resume = &cp;
     const CaseResult rest = RunCase(c, {}, 0.25, {}, resume);
@@ -180,7 +180,7 @@ TEST(Wear, ResumedFromACheckpointGoesOnExactlyAsTheUninterruptedRun) {
     }
     if (first < whole.snapshots.size()) {
       EXPECT_GT(whole.snapshots[first].simulated_time_s,
-                static_cast<double>(cp.steps) * c.dynamics.time_step_s);
+                static_cast<double>(cp.dynamics.step) * c.dynamics.time_step_s);
     }
   }
 }
