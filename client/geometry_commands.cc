@@ -58,7 +58,7 @@ struct GeometryOptionsCli {
 geometry::TrackSetup Setup(const GeometryOptionsCli& o) {
   geometry::TrackSetup t;  // the thesis' US set-up
   if (o.setup == "en") {
-    // EN 15302 Annex E / the standard European set-up (validation/README.md section 4).
+    // EN 15302 Annex E / the standard European set-up (docs/references.md section 4).
     t.rail_gauge_m = 1.435;
     t.gauge_depth_m = 0.014;
     t.flange_back_distance_m = 1.360;

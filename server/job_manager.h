@@ -1,6 +1,6 @@
 // The daemon's jobs: validation and queueing, a pool of workers running the simulation, every
 // event persisted before watchers are told of it, and the reads the API serves. One SQLite
-// connection, used under one mutex (DESIGN.md: the daemon is the only writer). The events of
+// connection, used under one mutex (the daemon is the only writer). The events of
 // local runs reach it through one batching writer (storage/event_writer.h), so a run never waits
 // for the disk or for the mutex unless the writer's queue is full.
 #pragma once

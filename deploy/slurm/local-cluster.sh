@@ -7,8 +7,7 @@
 #   deploy/slurm/local-cluster.sh env     the environment Slurm's clients need, as shell exports
 # Needs root (it runs the daemons as root with no systemd and no cgroups). Everything lives under
 # WHEELWEAR_SLURM_ROOT (default /tmp/wheelwear-slurm): slurm.conf, state, spool, logs, pids.
-# See ../../../shared/SLURM.md for what was seen on these machines, and README.md here for a real
-# cluster.
+# See README.md here for this one-node cluster on loopback, and for a real cluster.
 set -euo pipefail
 
 root=${WHEELWEAR_SLURM_ROOT:-/tmp/wheelwear-slurm}

@@ -17,7 +17,7 @@ struct ContactCase {
   double creep_x = 0;
   double creep_y = 0;
   double spin_per_m = 0;
-  // Steel, E = 30e6 psi and nu = 0.3 (MODEL-NOTES): G = E / (2 (1 + nu)).
+  // Steel, E = 30e6 psi and nu = 0.3 (docs/model.md): G = E / (2 (1 + nu)).
   double shear_modulus_pa = 206.8427e9 / 2.6;
   double poisson_ratio = 0.3;
   int grid_nx = 20;

@@ -8,9 +8,9 @@
 //
 // Signs are Kalker's: creepages xi (creep_x), eta (creep_y) and spin phi (spin_per_m) of the
 // wheel relative to the rail; tractions are those the rail exerts on the wheel, so that
-// Fx = -G c^2 C11 xi in the linear limit. The rigid slip is (xi - phi y, eta + phi x) (MODEL-NOTES:
-// Kalker's w_y = xi_y + phi x, not the thesis' (2.25)). Rolling runs towards +x: material enters
-// the patch at the leading edge x = +a(y) with zero traction.
+// Fx = -G c^2 C11 xi in the linear limit. The rigid slip is (xi - phi y, eta + phi x)
+// (docs/model.md: Kalker's w_y = xi_y + phi x, not the thesis' (2.25)). Rolling runs towards +x:
+// material enters the patch at the leading edge x = +a(y) with zero traction.
 //
 // Discretisation: ny strips of equal width in y; each strip has nx cells of equal length. The
 // traction is held at cell centres; from one centre to the next the adhesion update

@@ -1,5 +1,5 @@
 // Hertz's solution for two elastic bodies touching at a point (Johnson, Contact Mechanics, 1985,
-// section 4.2; formulas as collected in ../shared/validation/README.md section 2).
+// section 4.2; formulas as collected in docs/references.md section 2).
 //
 // The gap between the undeformed surfaces near the contact is h = A x^2 + B y^2, with x the
 // rolling direction and y lateral; for a wheel on a straight rail
@@ -53,7 +53,7 @@ HertzResult CalcWheelRailHertz(double rolling_radius_m, double wheel_transverse_
 
 // The shape alone: the ratio g = minor/major semi-axis for curvatures of ratio
 // larger/smaller >= 1 (1 for a circle), and the coefficients m, n of the semi-axes
-// (validation/README.md, table of m and n).
+// (docs/references.md, table of m and n).
 struct HertzShape {
   double g = 1;
   double m = 1;

@@ -102,7 +102,7 @@ KalkerCoefficients TableAt(int row, double nu) {
           kC33[row]};
 }
 
-// Kalker's asymptotes (validation/README.md section 1), without the C33 term.
+// Kalker's asymptotes (docs/references.md section 1), without the C33 term.
 KalkerCoefficients AsymptoteNarrow(double g, double nu) {  // a << b, g = a/b
   return {kPi * kPi / (4 * (1 - nu)), kPi * kPi / 4,
           kPi * std::sqrt(g) / (3 * (1 - nu)) * (1 + nu * (std::log(16 / g) - 5)), 0};

@@ -1,5 +1,5 @@
 // Kalker's creepage and spin coefficients of the linear theory (Kalker 1990, "Three-dimensional
-// elastic bodies in rolling contact", Table E.3; as collected in ../shared/validation/README.md
+// elastic bodies in rolling contact", Table E.3; as collected in docs/references.md
 // section 1, with its two known misprints corrected):
 //   Fx = -G c^2 C11 xi,  Fy = -G c^2 C22 eta - G c^3 C23 phi,  Mz = G c^3 C23 eta - G c^4 C33 phi,
 // c = sqrt(a b), a the semi-axis in the rolling direction.

@@ -20,7 +20,7 @@ std::vector<std::string> BuiltinProfileNames();
 std::optional<Profile> BuiltinProfile(const std::string& name);
 
 // Where the standard defines them: S1002's height F(S) above its datum (positive into the
-// flange, S positive towards the field side, mm); validation/README.md section 4.
+// flange, S positive towards the field side, mm); docs/references.md section 4.
 double S1002HeightMm(double s_mm);
 
 // The flange back to taping line distance of a built-in wheel (m): S1002 70 mm; AAR and Heumann

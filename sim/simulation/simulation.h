@@ -1,5 +1,5 @@
 // The driver: one case, from resolved profiles and SI settings to its result, reporting progress
-// through a callback. Knows nothing of the service (docs/model.md, DESIGN.md).
+// through a callback. Knows nothing of the service (docs/model.md).
 #pragma once
 
 #include <functional>

@@ -48,7 +48,7 @@ HalfCarParameters EmptyHopperCar() {
 
 HalfCarParameters LoadedHopperCar() {
   HalfCarParameters p = EmptyHopperCar();
-  // 160,000 lb of lading (MODEL-NOTES) in the car body: a block 10 ft wide and 10 ft high whose
+  // 160,000 lb of lading (docs/model.md) in the car body: a block 10 ft wide and 10 ft high whose
   // c.g. lies 4.32 ft above the empty body's, which raises the loaded body's c.g. by 3.54 ft (to
   // about 95 in above the rails, typical of a loaded hopper).
   const double lading_kg = units::PoundsForceToNewtons(160000.0) / units::kStandardGravity_m_per_s2;
@@ -290,7 +290,7 @@ void HalfCarModel::Derivative(const State& x, double t, State* dxdt, Snapshot* s
   const double psit_dd = (rhs_t * i_ww_ - rhs_w * i_tw_) / det1;
   const double psiw_dd = (rhs_w * i_tt_ - rhs_t * i_tw_) / det1;
   // Car body lateral and roll (C.65)-(C.66); the roll damping acts on the roll rates
-  // (MODEL-NOTES on 3.32/C.81).
+  // (docs/model.md on 3.32/C.81).
   const double dd2 = 2 * d * d;
   const double s1 = f_susp;
   const double s2 = h2 * f_susp -

@@ -1,5 +1,5 @@
 // The 5-degree-of-freedom half-car model of an 80-ton open hopper car on random lateral track
-// alignment (the DYNAMC role; thesis chapter 3 and Appendices A-C, read with MODEL-NOTES). The
+// alignment (the DYNAMC role; thesis chapter 3 and Appendices A-C, read with docs/model.md). The
 // equations are derived from the Lagrangian of Appendix C, not from its summaries; the derivation
 // and the departures from (3.18)/(A.75) are in docs/model.md, "Vehicle dynamics".
 //
@@ -48,7 +48,7 @@ struct HalfCarParameters {
 
 // Fig. 20 of the thesis, converted to SI.
 HalfCarParameters EmptyHopperCar();
-// Empty plus 160,000 lb of lading in the car body (MODEL-NOTES): its c.g. 4.32 ft above the empty
+// Empty plus 160,000 lb of lading in the car body (docs/model.md): its c.g. 4.32 ft above the empty
 // body's, a block 10 ft wide and high for its roll inertia (docs/model.md states the numbers).
 HalfCarParameters LoadedHopperCar();
 

@@ -19,7 +19,7 @@ CommandResult Contact(std::vector<std::string> args) {
 }
 
 // At small creepage the CLI reproduces Kalker's linear theory, Fx = -G a b C11 xi, with C11 for
-// a/b = 1, nu = 0.25 from Kalker's Table E.3: 4.12 (validation/README.md section 1).
+// a/b = 1, nu = 0.25 from Kalker's Table E.3: 4.12 (docs/references.md section 1).
 TEST(CliContact, JsonCarriesTheDocumentedKeysAndLinearTheory) {
   const double g = 80e9, a = 5e-3, b = 5e-3, xi = 1e-6;
   const auto r = Contact({"--normal-force-n", "50000", "--mu", "0.3", "--creep-x", "1e-6",

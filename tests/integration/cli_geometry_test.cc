@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/integration/process.h"
+#include "tests/support/test_data.h"
 
 namespace wheelwear::testing {
 namespace {
@@ -19,8 +20,6 @@ CommandResult Cli(std::vector<std::string> args) {
   args.insert(args.begin(), WHEELWEAR_BINARY);
   return RunCommand(args);
 }
-
-const std::string kEn = std::string(WHEELWEAR_SHARED_DIR) + "/validation/en15302/";
 
 TEST(CliGeometry, JsonHasTheDocumentedStructure) {
   const auto r =
@@ -39,15 +38,28 @@ TEST(CliGeometry, JsonHasTheDocumentedStructure) {
   }
   EXPECT_NEAR(j["rows"][150]["y_w_m"].get<double>(), 0.0, 1e-12);
   EXPECT_NEAR(j["rows"][0]["y_w_m"].get<double>(), -0.015, 1e-12);
-  // The thesis' slight flange contact begins past 0.29 in (section 3.6); both sides alike.
-  const double onset_left = j["flange_contact_onset_m"]["left"].get<double>();
-  EXPECT_NEAR(onset_left / 0.0254, 0.29, 0.01);
-  EXPECT_NEAR(j["flange_contact_onset_m"]["right"].get<double>(), onset_left, 1e-6);
-  // A 1:20 taper: equivalent conicity near 0.05 on the tread.
+  EXPECT_TRUE(j["flange_contact_onset_m"].contains("left"));
+  EXPECT_TRUE(j["flange_contact_onset_m"].contains("right"));
+  // A 1:20 taper (Klingel's cone, tan(gamma_e) = 1/20): equivalent conicity near 0.05 on the
+  // tread.
   ASSERT_FALSE(j["equivalent_conicity"].empty());
   const auto& first = j["equivalent_conicity"][0];
   EXPECT_NEAR(first["amplitude_m"].get<double>(), 0.001, 1e-12);
   EXPECT_NEAR(first["conicity"].get<double>(), 0.05, 0.005);
+}
+
+// A regression check of a calibration, not a validation: the AAR 1:20 built-in's crest length
+// (0.585 in, sim/profile/builtin.cc), its one free dimension, was fitted so that on the 132 RE rail
+// with the thesis' gauges the flange contact begins at the thesis' 0.29 in of shift (section 3.6).
+// This checks that the fit still holds through the CLI, on both sides alike.
+TEST(CliGeometry, CalibrationRegressionAarFlangeOnsetAtTheThesis029In) {
+  const auto r =
+      Cli({"geometry", "--wheel", "aar-1in20", "--rail", "rail-132re", "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const double onset_left = j["flange_contact_onset_m"]["left"].get<double>();
+  EXPECT_NEAR(onset_left / 0.0254, 0.29, 0.01);
+  EXPECT_NEAR(j["flange_contact_onset_m"]["right"].get<double>(), onset_left, 1e-6);
 }
 
 // --no-roll holds the wheelset level: roll 0 in every row, the same contact at the centre, and
@@ -111,7 +123,8 @@ TEST(CliGeometry, PlotIsAnSvgWithTheConstraintFunctions) {
 // From the EN 15302 case E1 Delta r file (one column, y from -6.8 mm): within the Annex F band
 // of the reference at 3 mm (reference_E1.txt: 0.189).
 TEST(CliConicity, FromAReferenceDeltaRFile) {
-  const auto r = Cli({"conicity", "--delta-r", kEn + "delta_r_E1.txt", "--format", "json"});
+  const auto r =
+      Cli({"conicity", "--delta-r", DataFile("en15302/delta_r_E1.txt"), "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   bool found = false;

@@ -10,7 +10,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// Rows of Kalker 1990, Table E.3 (validation/README.md section 1 [A]), including the two entries
+// Rows of Kalker 1990, Table E.3 (docs/references.md section 1 [A]), including the two entries
 // printed wrong in public copies: C11(nu 0.5, a/b 2.5) = 6.57 and C23(nu 0.25, a/b 0.8) = 1.25.
 TEST(Kalker, ReproducesTheTableAtItsNodes) {
   struct Entry {
@@ -37,7 +37,7 @@ TEST(Kalker, C11EqualsC22AtZeroPoisson) {
   }
 }
 
-// a << b: C11 -> pi^2/(4 (1 - nu)), C22 -> pi^2/4 (validation/README.md, Kalker's asymptotes).
+// a << b: C11 -> pi^2/(4 (1 - nu)), C22 -> pi^2/4 (docs/references.md, Kalker's asymptotes).
 TEST(Kalker, NarrowPatchLimit) {
   for (double nu : {0.0, 0.25, 0.3}) {
     const KalkerCoefficients c = CalcKalkerCoefficients(1e-4, nu);
@@ -68,7 +68,7 @@ TEST(Kalker, ContinuousAndMonotoneAcrossTheWholeRange) {
 }
 
 // Between the nu columns: codes interpolating on C, on 1/C or linearly differ by about 0.8% at
-// nu = 0.28 (validation/README.md section 1). Ours lies within that spread.
+// nu = 0.28 (docs/references.md section 1). Ours lies within that spread.
 TEST(Kalker, PoissonInterpolationWithinThePublishedSpread) {
   const KalkerCoefficients c = CalcKalkerCoefficients(1.0, 0.28);
   const double linear = 4.12 + (5.20 - 4.12) * 0.03 / 0.25;
@@ -77,7 +77,7 @@ TEST(Kalker, PoissonInterpolationWithinThePublishedSpread) {
   EXPECT_LT(c.c11, std::max(linear, inverse) * 1.008);
 }
 
-// C33 at nu = 0.3 [B] (validation/README.md section 1), at its nodes.
+// C33 at nu = 0.3 [B] (docs/references.md section 1), at its nodes.
 TEST(Kalker, C33AtPoissonPointThree) {
   EXPECT_NEAR(CalcKalkerCoefficients(0.1, 0.3).c33, 8.964, 1e-9);
   EXPECT_NEAR(CalcKalkerCoefficients(1.0, 0.3).c33, 1.184, 1e-9);

@@ -1,11 +1,13 @@
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "sim/geometry/wheelset_geometry.h"
 #include "sim/profile/builtin.h"
+#include "tests/support/test_data.h"
 
 namespace wheelwear::geometry {
 namespace {
@@ -183,21 +185,17 @@ TEST(Geometry, LazyTableIsTheFullTableWhateverTheOrderOfLookups) {
   }
 }
 
-// --- EN 15302 (UIC 519) reference cases, ../shared/validation/en15302 (Annex E/F) ---
+// --- EN 15302:2008 (UIC 519) Annex E reference cases, tolerances of Annex F (tests/data/en15302)
+// ---
 
+// Column `column` of a file of `columns` numbers a row under tests/data/en15302.
 std::vector<double> ReadColumn(const std::string& file, size_t column, size_t columns) {
-  std::ifstream in(file);
-  std::vector<double> out;
-  double v;
-  for (size_t k = 0; in >> v; ++k) {
-    if (k % columns == column) out.push_back(v);
-  }
-  return out;
+  return testing::ReadDataColumns("en15302/" + file, columns).at(column);
 }
 
 struct EnCase {
   const char* name;
-  double dr_y0_mm;  // first abscissa of delta_r_<name>.txt (validation/README.md section 5)
+  double dr_y0_mm;  // first abscissa of delta_r_<name>.txt (docs/references.md section 5)
   const char* left;
   const char* right;
   double left_radius_m, right_radius_m;
@@ -209,8 +207,6 @@ const EnCase kCases[] = {
     {"E5", -6.8, "A", "A", 0.46, 0.459, false}, {"E6", -6.9, "B", "B", 0.46, 0.459, false},
     {"E7", -6.8, "H", "H", 0.46, 0.459, true},  {"E8", -7.1, "I", "I", 0.46, 0.459, false},
     {"E9", -6.8, "A", "B", 0.46, 0.46, false}};
-
-const std::string kDir = std::string(WHEELWEAR_SHARED_DIR) + "/validation/en15302/";
 
 // Annex F: tan(gamma_e) +/- min(0.05, 0.5 tan(gamma_e)); the reference is printed to 3 decimals,
 // so a printed 0.000 carries its rounding, 0.0005.
@@ -224,14 +220,14 @@ class En15302 : public ::testing::TestWithParam<EnCase> {};
 // tabulated range is within the Annex F band.
 TEST_P(En15302, ConicityFromTheReferenceDeltaR) {
   const EnCase& c = GetParam();
-  const auto dr_mm = ReadColumn(kDir + "delta_r_" + c.name + ".txt", 0, 1);
+  const auto dr_mm = ReadColumn(std::string("delta_r_") + c.name + ".txt", 0, 1);
   std::vector<double> y, dr;
   for (size_t i = 0; i < dr_mm.size(); ++i) {
     y.push_back((c.dr_y0_mm + 0.1 * static_cast<double>(i)) * 1e-3);
     dr.push_back(dr_mm[i] * 1e-3);
   }
-  const auto amp_mm = ReadColumn(kDir + "reference_" + c.name + ".txt", 0, 6);
-  const auto tan_ref = ReadColumn(kDir + "reference_" + c.name + ".txt", 1, 6);
+  const auto amp_mm = ReadColumn(std::string("reference_") + c.name + ".txt", 0, 6);
+  const auto tan_ref = ReadColumn(std::string("reference_") + c.name + ".txt", 1, 6);
   std::vector<double> amps;
   for (double a : amp_mm) amps.push_back(a * 1e-3);
   const auto ours = EquivalentConicity(y, dr, amps);
@@ -245,11 +241,14 @@ TEST_P(En15302, ConicityFromTheReferenceDeltaR) {
   EXPECT_GE(computed, 40) << c.name;  // amplitudes from 1 mm to at least 5 mm
 }
 
+// A reference profile of tests/data/en15302; a file that does not parse fails the test.
 Profile ReadProfile(const std::string& file, ProfileKind kind) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return *profile::ParseProfileText(text.str(), kind, file, file).profile;
+  const std::string relative = "en15302/" + file;
+  auto parsed = profile::ParseProfileText(testing::ReadDataText(relative), kind, file, file);
+  if (!parsed.profile) {
+    throw testing::DataError(relative, parsed.error);
+  }
+  return *std::move(parsed.profile);
 }
 
 // The table of a reference case (wheels R-UIC519-A/B/H/I on rail S-UIC519-A, Annex E: gauge
@@ -257,7 +256,7 @@ Profile ReadProfile(const std::string& file, ProfileKind kind) {
 // already inclined 1:40 and placed with its gauge point at (-32.5, -14) mm, so no cant is added
 // and the gauge is measured there.
 ContactTable EnTable(const EnCase& c, bool wheelset_roll, double max_shift_m) {
-  const Profile rail = ReadProfile(kDir + "SUIC519A.txt", ProfileKind::kRail);
+  const Profile rail = ReadProfile("SUIC519A.txt", ProfileKind::kRail);
   const double top_mm = *std::max_element(rail.z_m.begin(), rail.z_m.end()) * 1e3;
   TrackSetup track;
   track.rail_cant_rad = 0;
@@ -269,9 +268,10 @@ ContactTable EnTable(const EnCase& c, bool wheelset_roll, double max_shift_m) {
   GeometryOptions options;
   options.max_shift_m = max_shift_m;
   options.wheelset_roll = wheelset_roll;
-  const WheelsetGeometry g(ReadProfile(kDir + "RUIC519" + c.left + ".txt", ProfileKind::kWheel),
-                           ReadProfile(kDir + "RUIC519" + c.right + ".txt", ProfileKind::kWheel),
-                           rail, rail, track, options);
+  const WheelsetGeometry g(
+      ReadProfile(std::string("RUIC519") + c.left + ".txt", ProfileKind::kWheel),
+      ReadProfile(std::string("RUIC519") + c.right + ".txt", ProfileKind::kWheel), rail, rail,
+      track, options);
   return g.CalcTable();
 }
 
@@ -284,8 +284,8 @@ std::pair<int, int> InBandCount(const EnCase& c, const ContactTable& t, double m
     y.push_back(row.y_w_m);
     dr.push_back(row.delta_r_m);
   }
-  const auto amp_mm = ReadColumn(kDir + "reference_" + c.name + ".txt", 0, 6);
-  const auto tan_ref = ReadColumn(kDir + "reference_" + c.name + ".txt", 1, 6);
+  const auto amp_mm = ReadColumn(std::string("reference_") + c.name + ".txt", 0, 6);
+  const auto tan_ref = ReadColumn(std::string("reference_") + c.name + ".txt", 1, 6);
   std::vector<double> amps;
   for (double a : amp_mm) amps.push_back(a * 1e-3);
   const auto ours = EquivalentConicity(y, dr, amps);
@@ -335,9 +335,7 @@ TEST_P(En15302, ConicityFromTheReferenceProfilesRollingInTheTreadRange) {
 TEST(En15302Level, DeltaRFollowsTheReferenceFunction) {
   for (const EnCase& c : {kCases[0], kCases[1]}) {
     const ContactTable t = EnTable(c, false, 0.0095);
-    std::ifstream in(kDir + "delta_r_" + c.name + ".txt");
-    std::vector<double> ref;
-    for (double v; in >> v;) ref.push_back(v);
+    const std::vector<double> ref = ReadColumn(std::string("delta_r_") + c.name + ".txt", 0, 1);
     int compared = 0;
     for (size_t k = 0; k < ref.size(); ++k) {
       const double y = (c.dr_y0_mm + 0.1 * static_cast<double>(k)) * 1e-3;

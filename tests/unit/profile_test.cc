@@ -15,7 +15,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// S1002 (EN 13715 / UIC 510-2; validation/README.md section 4 [A]): flange height
+// S1002 (EN 13715 / UIC 510-2; docs/references.md section 4 [A]): flange height
 // F(-55) = 28.000 mm, F(-70) = 9.519 mm, sections meeting at their published break points, and
 // the 70 deg flank of section E.
 TEST(S1002, PublishedBreakPointsAndFlangeHeight) {
@@ -56,7 +56,7 @@ double SideFaceStart(const Profile& p) {
   return 0;
 }
 
-// UIC 60 head (validation/README.md section 4 [B]): built from R300, R80, R13 and 1:20 side faces
+// UIC 60 head (docs/references.md section 4 [B]): built from R300, R80, R13 and 1:20 side faces
 // with the first two break points; the third, where R13 meets the side face, comes out of the
 // construction and must match the published 36.0 mm.
 TEST(Uic60, GaugeCornerMeetsTheSideFaceAtThePublishedHalfWidth) {
@@ -68,13 +68,13 @@ TEST(Uic60, GaugeCornerMeetsTheSideFaceAtThePublishedHalfWidth) {
   EXPECT_NEAR(s.Z(0.02), s.Z(-0.02), 1e-9);                   // symmetric head
 }
 
-// 132 RE: 3 in (76.2 mm) wide head (validation/README.md section 4 [A/B]).
+// 132 RE: 3 in (76.2 mm) wide head (docs/references.md section 4 [A/B]).
 TEST(Rail132Re, HeadWidth) {
   const Profile p = *BuiltinProfile("rail-132re");
   EXPECT_NEAR(2 * SideFaceStart(p) * 1e3, 76.2, 0.05);
 }
 
-// AAR 1:20 (validation/README.md section 4 [B]): 1:20 taper, 70 deg flank, 0.75 in throat radius,
+// AAR 1:20 (docs/references.md section 4 [B]): 1:20 taper, 70 deg flank, 0.75 in throat radius,
 // 1.00 in flange height.
 TEST(Aar1In20, PublishedDimensions) {
   const Profile p = *BuiltinProfile("aar-1in20");
