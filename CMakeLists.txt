@@ -12,7 +12,9 @@ endif()
 option(WHEELWEAR_BUILD_TESTS "Build the test suites" ON)
 option(WHEELWEAR_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 option(WHEELWEAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(WHEELWEAR_WERROR "Treat warnings in project code as errors" ON)
+# OFF by default: a compiler's false positive must never stop a user's build; the test script
+# and CI turn it on.
+option(WHEELWEAR_WERROR "Treat warnings in project code as errors" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

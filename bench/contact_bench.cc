@@ -1,6 +1,7 @@
 // Contact mechanics on one core: FASTSIM with and without local outputs, Hertz, Kalker.
 // Issue 4's targets: 20 x 20 FASTSIM with all local outputs <= 10 us; totals-only faster.
 #include <cmath>
+#include <limits>
 
 #include <benchmark/benchmark.h>
 
@@ -66,7 +67,8 @@ BENCHMARK(BM_FastsimFullSlip);
 void BM_WheelRailHertz(benchmark::State& state) {
   double r = 0.42;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(CalcWheelRailHertz(r, INFINITY, 0.254, 70e3, 206.8e9, 0.3));
+    benchmark::DoNotOptimize(
+        CalcWheelRailHertz(r, std::numeric_limits<double>::infinity(), 0.254, 70e3, 206.8e9, 0.3));
     r = r == 0.42 ? 0.4201 : 0.42;
   }
 }

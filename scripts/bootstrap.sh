@@ -10,7 +10,7 @@ PACKAGES=(
   libeigen3-dev libsqlite3-dev sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libboost-dev
-  clang-format python3
+  clang-format clang-14 python3
 )
 
 missing=()

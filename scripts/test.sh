@@ -1,17 +1,26 @@
 #!/usr/bin/env bash
 # Builds everything and runs every test suite, from a fresh Debian 12 machine.
-#   scripts/test.sh             release build with debug info, in build/
-#   scripts/test.sh --sanitize  AddressSanitizer + UndefinedBehaviorSanitizer, in build-asan/
+#   scripts/test.sh             GCC, release build with debug info, in build/
+#   scripts/test.sh --sanitize  GCC, AddressSanitizer + UndefinedBehaviorSanitizer, in build-asan/
+#   scripts/test.sh --clang     Clang 14, Release, in build-clang/
+# Warnings are errors here (WHEELWEAR_WERROR=ON); a user's own build keeps them as warnings.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
 sanitize=OFF
 build_dir=build
+build_type=RelWithDebInfo
+compilers=()
 case "${1:-}" in
   --sanitize) sanitize=ON; build_dir=build-asan ;;
+  --clang)
+    build_dir=build-clang
+    build_type=Release
+    compilers=(-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14)
+    ;;
   "") ;;
-  *) echo "usage: scripts/test.sh [--sanitize]" >&2; exit 2 ;;
+  *) echo "usage: scripts/test.sh [--sanitize | --clang]" >&2; exit 2 ;;
 esac
 
 ./scripts/bootstrap.sh
@@ -19,8 +28,8 @@ esac
 
 # Let ccache hit across checkouts in other folders (CI clones elsewhere).
 export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=1
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DWHEELWEAR_SANITIZE="$sanitize" -DWHEELWEAR_BUILD_BENCH=ON
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" "${compilers[@]}" \
+  -DWHEELWEAR_SANITIZE="$sanitize" -DWHEELWEAR_WERROR=ON -DWHEELWEAR_BUILD_BENCH=ON
 # Two jobs: the machines have 2 cores, and gRPC translation units take ~600 MB each.
 cmake --build "$build_dir" -j 2
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

@@ -23,8 +23,12 @@ CommandResult Cli(std::vector<std::string> args) {
 
 // The thesis' dynamics-only case at 45 mph (section 3.6): it completes, the history has the
 // documented columns with units, one row per 10 ms, and the summary the documented keys; the
-// lateral displacements stay well inside the +/-15 mm table.
-TEST(CliRun, DynamicsOnlyCaseWritesItsOutputs) {
+// lateral displacements stay well inside the +/-15 mm table. The clearance to the flange is a
+// regression check of two calibrations, not a validation: the flange onset at 7.36 mm is the AAR
+// 1:20 crest fitted to the thesis' 0.29 in, and the clearance holds on the track roughness read
+// as ALIGNMENT_SCALE_THESIS_RUNS, the reading of (3.19) fitted to the thesis' runs
+// (docs/model.md, "Track").
+TEST(CliRun, DynamicsOnlyCaseWritesItsOutputsAndKeepsItsCalibratedClearance) {
   TempDir dir;
   const auto r = Cli(
       {"run", kExamples + "dynamics-45mph-empty.json", "--no-wear", "--out", dir.path().string()});
@@ -46,7 +50,7 @@ TEST(CliRun, DynamicsOnlyCaseWritesItsOutputs) {
   const double front = s["dynamics"]["max_abs_lateral_m"]["front"].get<double>();
   const double rear = s["dynamics"]["max_abs_lateral_m"]["rear"].get<double>();
   EXPECT_GT(front, 1e-3);  // the truck does respond to the alignment
-  // The thesis' 45 mph run: clear of the flange, whose contact starts at 7.36 mm (0.29 in).
+  // Calibration regression: clear of the flange, whose contact starts at 7.36 mm (0.29 in).
   EXPECT_LT(front, 7.36e-3 - 2e-3);
   EXPECT_LT(rear, 7.36e-3 - 2e-3);
   EXPECT_EQ(s["dynamics"]["flange_contact_time_fraction"]["front"].get<double>(), 0.0);
@@ -143,7 +147,9 @@ TEST(CliRun, BadCasesExitTwoNamingTheField) {
       {"not json", "case file:"}};
   int k = 0;
   for (const auto& [text, message] : cases) {
-    const auto file = dir.path() / ("c" + std::to_string(k++) + ".json");
+    // Not "c" + std::to_string(...): GCC 12 at -O3 reports a bogus -Wrestrict for a one-character
+    // literal prepended to a temporary string (GCC bug 105329).
+    const auto file = dir.path() / ("case-" + std::to_string(k++) + ".json");
     std::ofstream(file) << text;
     const auto r = Cli({"run", file.string(), "--out", (dir.path() / "o").string()});
     EXPECT_EQ(r.exit_code, 2) << text;

@@ -1,5 +1,5 @@
 #include <cmath>
-#include <numbers>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -9,7 +9,6 @@
 namespace wheelwear::contact {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kG = 82e9;
 constexpr double kN = 80e3;
 constexpr double kMu = 0.3;
@@ -31,7 +30,7 @@ FastsimInput Case(double a, double b, double xi, double eta, double phi) {
 class FastsimLinearTheory : public ::testing::TestWithParam<double> {};
 
 // At vanishing creepage FASTSIM with the flexibilities (2.32)-(2.34) reproduces Kalker's linear
-// theory (validation/README.md section 1): Fx = -G c^2 C11 xi, Fy = -G c^2 C22 eta - G c^3 C23 phi.
+// theory (docs/references.md section 1): Fx = -G c^2 C11 xi, Fy = -G c^2 C22 eta - G c^3 C23 phi.
 // Within 2% on a fine grid (the tolerance); the remaining error is the strip quadrature.
 TEST_P(FastsimLinearTheory, ForcesMatchKalkersCoefficients) {
   const double a_over_b = GetParam();
@@ -171,7 +170,7 @@ TEST(Fastsim, WorkIsDoneOnlyInTheSlipRegion) {
 TEST(Fastsim, GlobalAndLocalWorkConvergeWithTheGrid) {
   for (double scale : {0.3, 1.0, 10.0}) {  // partial slip to full slip
     const FastsimInput in = Case(6e-3, 4e-3, 8e-4 * scale, 6e-4 * scale, 0);
-    double prev_error = INFINITY;
+    double prev_error = std::numeric_limits<double>::infinity();
     for (int n : {10, 20, 40, 80}) {
       FastsimField field(n, n);
       Fastsim(n, n).CalcField(in, &field);
@@ -201,7 +200,7 @@ TEST(Fastsim, KHatWithSpinIsGridIndependent) {
 TEST(Fastsim, ForcesConvergeWithTheGrid) {
   const FastsimInput in = Case(6e-3, 4e-3, 6e-4, 4e-4, 0.3);
   const FastsimTotals reference = Fastsim(400, 400).CalcTotals(in);
-  double prev_error = INFINITY;
+  double prev_error = std::numeric_limits<double>::infinity();
   for (int n : {5, 10, 20, 40, 80}) {
     const FastsimTotals t = Fastsim(n, n).CalcTotals(in);
     const double error = std::hypot(t.fx_n - reference.fx_n, t.fy_n - reference.fy_n);

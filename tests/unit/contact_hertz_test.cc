@@ -1,4 +1,5 @@
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -31,7 +32,7 @@ TEST(Hertz, TwoSpheresMatchTheClosedForm) {
 // transverse radius R, this checks the wheel/rail mapping of the curvatures too.
 TEST(Hertz, CrossedCylindersOfEqualRadiusGiveACircle) {
   const double r = 0.3, n = 50e3, e = 206.8e9, nu = 0.3;
-  const HertzResult h = CalcWheelRailHertz(r, INFINITY, r, n, e, nu);
+  const HertzResult h = CalcWheelRailHertz(r, std::numeric_limits<double>::infinity(), r, n, e, nu);
   ASSERT_TRUE(h.ok());
   const double e_star = e / (2 * (1 - nu * nu));
   const double a = std::cbrt(3 * n * r / (4 * e_star));
@@ -39,7 +40,7 @@ TEST(Hertz, CrossedCylindersOfEqualRadiusGiveACircle) {
   EXPECT_NEAR(h.patch.b_m / a, 1.0, 1e-12);
 }
 
-// The coefficients m, n and the axis ratio g against the exact table of validation/README.md
+// The coefficients m, n and the axis ratio g against the exact table of docs/references.md
 // section 2 [A] (printed to 4 significant digits), with cos(theta) = |B - A| / (A + B).
 TEST(Hertz, ShapeCoefficientsMatchThePublishedTable) {
   struct Row {
@@ -59,10 +60,10 @@ TEST(Hertz, ShapeCoefficientsMatchThePublishedTable) {
   }
 }
 
-// theta = 60 deg is B/A = 3 exactly (validation/README.md section 2).
+// theta = 60 deg is B/A = 3 exactly (docs/references.md section 2).
 TEST(Hertz, SixtyDegreesIsARatioOfThree) { EXPECT_NEAR(CalcHertzShape(3.0).g, 0.4826, 0.6e-4); }
 
-// The two solved wheel/rail cases of validation/README.md section 2 [A]: G = 82 GPa, nu = 0.28,
+// The two solved wheel/rail cases of docs/references.md section 2 [A]: G = 82 GPa, nu = 0.28,
 // E* = 113,889 N/mm^2, N = 82 kN; curvatures printed to 4 digits, so the axes are checked to 0.1%.
 TEST(Hertz, SolvedCasesFromCurvatures) {
   const double e_star = 113889e6;
@@ -85,7 +86,7 @@ TEST(Hertz, SolvedCasesFromCurvatures) {
 }
 
 // Over the whole range the profiles can give (a/b from 1/20 to 20 and beyond), the solution must
-// satisfy Hertz's load relation N = (2 pi / 3) a b^2 E* (A + B) / E(e) (validation/README.md).
+// satisfy Hertz's load relation N = (2 pi / 3) a b^2 E* (A + B) / E(e) (docs/references.md).
 TEST(Hertz, LoadRelationHoldsFromOneTwentiethToTwenty) {
   const double e_star = 1.1e11, n = 60e3;
   for (double log_ratio = -7.0; log_ratio <= 7.0; log_ratio += 0.25) {
@@ -123,7 +124,9 @@ TEST(Hertz, ConformalAndConcaveContactAreReportedNotComputed) {
 
 TEST(Hertz, InvalidInputIsReported) {
   EXPECT_EQ(CalcHertzFromCurvatures(1, 1, 0, 1e11).condition, HertzCondition::kInvalidInput);
-  EXPECT_EQ(CalcHertzFromCurvatures(1, NAN, 1e3, 1e11).condition, HertzCondition::kInvalidInput);
+  EXPECT_EQ(
+      CalcHertzFromCurvatures(1, std::numeric_limits<double>::quiet_NaN(), 1e3, 1e11).condition,
+      HertzCondition::kInvalidInput);
   EXPECT_EQ(CalcWheelRailHertz(0, 1, 1, 1e3, 2e11, 0.3).condition, HertzCondition::kInvalidInput);
   EXPECT_STRNE(Describe(HertzCondition::kNonPositiveCurvature), "ok");
 }

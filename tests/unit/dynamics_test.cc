@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 
 #include <Eigen/Eigenvalues>
@@ -470,12 +471,15 @@ TEST(HalfCar, RandomResponseOfTheLinearModel) {
   }
 }
 
-// The thesis (section 3.6): at 45 mph the empty car's wheelsets stay clear of flange contact
-// (which starts at 7.36 mm, 0.29 in) and the motion is stable, on track of the roughness its runs
-// show (ALIGNMENT_SCALE_THESIS_RUNS, docs/model.md). Classes 4 and 5, three seeds each: no flange
-// contact, at least 2 mm of clearance left, and no growth (the second half of the run moves no
-// more than 1.5 times the first half's largest motion).
-TEST(HalfCar, At45MphOnClass4And5TrackTheEmptyCarStaysClearOfTheFlange) {
+// A regression check of a calibration, not a validation. The thesis (section 3.6): at 45 mph the
+// empty car's wheelsets stay clear of flange contact (which starts at 7.36 mm, 0.29 in, itself the
+// AAR 1:20 crest fitted to the thesis) and the motion is stable. That holds on track of the
+// roughness the thesis' runs show, ALIGNMENT_SCALE_THESIS_RUNS: (3.19) read with S in
+// in^2/(rad/ft), a reading chosen to match those runs (docs/model.md, "Track"); on the spectrum
+// as printed it does not. Classes 4 and 5, three seeds each: no flange contact, at least 2 mm of
+// clearance left, and no growth (the second half of the run moves no more than 1.5 times the
+// first half's largest motion).
+TEST(HalfCar, CalibrationRegressionAt45MphOnThesisRunsTrackTheEmptyCarStaysClearOfTheFlange) {
   for (int fra_class : {4, 5}) {
     for (std::uint64_t seed : {1u, 2u, 3u}) {
       Rig rig(20.1168, 1.0, fra_class, seed, track::AlignmentScale::kThesisRuns);
@@ -505,14 +509,16 @@ TEST(HalfCar, At45MphOnClass4And5TrackTheEmptyCarStaysClearOfTheFlange) {
   }
 }
 
-// The thesis: at 80 mph the empty car hunts, a sustained limit cycle reaching the flange (its
-// wheelsets then move more than the 0.29 in of the flange's onset). On perfect track, started
-// 7 mm off centre, the truck keeps swinging out to the flange's onset at 80 mph, where the
-// rolling radius difference rises steeply and bounds it (FASTSIM 30 x 30: this close to the
-// hunting threshold the creep forces must be converged, and 10 x 10 overestimates them by up to
-// 3 % in partial slip, enough to let the motion die away), while at 45 mph the same start dies
-// away.
-TEST(HalfCar, At80MphTheEmptyCarHuntsInALimitCycleAtTheFlange) {
+// A regression check of the thesis' statement as our set-up reproduces it, not a validation of
+// the hunting speed. The thesis: at 80 mph the empty car hunts, a sustained limit cycle reaching
+// the flange. Our hunting is subcritical (linear critical speed 85.9 mph), so it shows only when
+// disturbed: on perfect track, started 7 mm off centre (0.36 mm below the calibrated flange onset
+// of 7.36 mm), the truck keeps swinging out to the onset at 80 mph, where the rolling radius
+// difference rises steeply and bounds it, while at 45 mph the same start dies away. This needs
+// FASTSIM 30 x 30: this close to the hunting threshold (80 mph with 30 x 30, 82 with 10 x 10,
+// docs/model.md) the creep forces must be converged, and 10 x 10 overestimates them by up to 3 %
+// in partial slip, enough to let the motion die away.
+TEST(HalfCar, CalibrationRegressionAt80MphFromNearTheFlangeTheEmptyCarHuntsInALimitCycle) {
   auto last_seconds_peak = [](double mph, int grid) {
     Rig rig(units::MphToMetresPerSecond(mph));
     rig.setup.fastsim_nx = rig.setup.fastsim_ny = grid;
@@ -580,7 +586,7 @@ TEST(HalfCar, StepRefinementConvergesDespiteTheSlider) {
   const auto ref = run_with(1.25e-4);
   double range = 0;
   for (double v : ref) range = std::max(range, std::abs(v));
-  double prev = INFINITY;
+  double prev = std::numeric_limits<double>::infinity();
   for (double dt : {1e-3, 5e-4, 2.5e-4}) {
     const auto y = run_with(dt);
     ASSERT_EQ(y.size(), ref.size());

@@ -21,6 +21,15 @@ namespace {
 using namespace std::chrono_literals;
 using Item = EventWriter::Item;
 
+// "S" + value, appended rather than written `"S" + std::to_string(...)`: GCC 12 at -O3 reports a
+// bogus -Wrestrict inside char_traits.h for a one-character literal prepended to a temporary
+// string (GCC bug 105329).
+std::string Tagged(char tag, const std::string& value) {
+  std::string out(1, tag);
+  out += value;
+  return out;
+}
+
 v1::JobEvent Progress(double t) {
   v1::JobEvent e;
   e.mutable_progress()->set_simulated_time_s(t);
@@ -119,8 +128,8 @@ TEST(EventWriterTest, FullQueueCoalescesProgressAndHoldsBackEverythingElse) {
       continue;
     }
     j_events.push_back(item.event.has_snapshot()
-                           ? "S" + std::to_string(item.event.snapshot().sequence())
-                           : "P" + std::to_string(item.event.progress().simulated_time_s()));
+                           ? Tagged('S', std::to_string(item.event.snapshot().sequence()))
+                           : Tagged('P', std::to_string(item.event.progress().simulated_time_s())));
   }
   // In the order appended; the last progress report survives in the place of 1.5 s.
   EXPECT_EQ(j_events,
@@ -182,11 +191,11 @@ TEST(EventWriterTest, ACheckpointKeepsItsPlaceAndIsNeverDropped) {
   writer.Stop();
   std::vector<std::string> order;
   for (const Item& item : disk.committed()) {
-    order.push_back(
-        item.checkpoint ? "C"
-        : item.event.has_snapshot()
-            ? "S"
-            : "P" + std::to_string(static_cast<int>(2 * item.event.progress().simulated_time_s())));
+    order.push_back(item.checkpoint ? "C"
+                    : item.event.has_snapshot()
+                        ? "S"
+                        : Tagged('P', std::to_string(static_cast<int>(
+                                          2 * item.event.progress().simulated_time_s()))));
   }
   EXPECT_EQ(order, (std::vector<std::string>{"S", "P1", "C", "P2", "C"}));
 }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/core/units.h"
 #include "sim/profile/builtin.h"
 #include "sim/simulation/simulation.h"
 #include "sim/wear/wheel_wear.h"
@@ -67,8 +68,12 @@ TEST(Wear, VolumePerJouleOfEachLaw) {
   wear::WearLaw thesis;
   thesis.scale_factor = 0.03;  // in^3 per ft-lb
   EXPECT_NEAR(wear::VolumePerJoule(thesis) / (0.03 * 1.6387064e-5 / 1.3558179), 1.0, 1e-6);
-  // 1.2e-9 in^2/lb is 1.74e-13 m^2/N.
-  EXPECT_NEAR(1.2e-9 * 0.0254 * 0.0254 / 4.4482216, 1.74e-13, 0.01e-13);
+  // The default wear index is McEwen and Harvey's K_W, 1.2e-9 in^2/lb (their Fig. 10, as the
+  // thesis' section 4.4 quotes it), converted by the exact inch and pound-force:
+  // 1.7405e-13 m^2/N, stored to 3 digits.
+  const double mcewen_harvey_m2_per_n =
+      1.2e-9 * units::kMetrePerInch * units::kMetrePerInch / units::kNewtonPerPoundForce;
+  EXPECT_NEAR(wear::WearLaw{}.wear_index_m2_per_n / mcewen_harvey_m2_per_n, 1.0, 1e-3);
 }
 
 // No creepage, no wear: a cylindrical wheel (no taper, so no spin) on uncanted rails and perfect
