@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "sim/profile/builtin.h"
+#include "sim/profile/formats.h"
 
 namespace wheelwear::client {
 
@@ -16,6 +17,13 @@ std::string ReadFileOrThrow(const std::string& path) {
   return text.str();
 }
 
+profile::Profile ReadProfileFile(const std::string& path, profile::ProfileKind kind,
+                                 const std::string& name) {
+  auto r = profile::ParseProfile(ReadFileOrThrow(path), kind, name, "file: " + path);
+  if (!r.profile) throw CommandError{kExitUsage, path + ": " + r.error};
+  return *std::move(r.profile);
+}
+
 jobspec::ProfileLookup LocalProfiles(const std::filesystem::path& case_dir) {
   return [case_dir](const std::string& name,
                     profile::ProfileKind kind) -> std::optional<profile::Profile> {
@@ -23,10 +31,7 @@ jobspec::ProfileLookup LocalProfiles(const std::filesystem::path& case_dir) {
     std::filesystem::path file(name);
     if (file.is_relative()) file = case_dir / file;
     if (!std::filesystem::is_regular_file(file)) return std::nullopt;
-    auto r = profile::ParseProfileText(ReadFileOrThrow(file.string()), kind, name,
-                                       "file: " + file.string());
-    if (!r.profile) throw CommandError{kExitUsage, file.string() + ": " + r.error};
-    return r.profile;
+    return ReadProfileFile(file.string(), kind, name);
   };
 }
 

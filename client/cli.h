@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "jobspec/jobspec.h"
+#include "sim/profile/profile.h"
 
 namespace wheelwear::client {
 
@@ -41,7 +42,12 @@ struct CommandError {
 // The whole file, or CommandError{kExitUsage, "cannot read PATH"}.
 std::string ReadFileOrThrow(const std::string& path);
 
-// Profiles of a local case: built-in names first, then files in the text format (relative to
+// A profile file in any of the formats of sim/profile/formats.h (found from its content), named
+// `name`; or CommandError{kExitUsage, "PATH: line N: reason"}.
+profile::Profile ReadProfileFile(const std::string& path, profile::ProfileKind kind,
+                                 const std::string& name);
+
+// Profiles of a local case: built-in names first, then profile files of any format (relative to
 // the case file's folder).
 jobspec::ProfileLookup LocalProfiles(const std::filesystem::path& case_dir);
 

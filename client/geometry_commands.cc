@@ -1,6 +1,7 @@
 // Local geometry tools: wheelwear geometry, wheelwear conicity, wheelwear profiles builtin|show.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "sim/core/units.h"
 #include "sim/geometry/wheelset_geometry.h"
 #include "sim/profile/builtin.h"
+#include "sim/profile/formats.h"
 
 namespace wheelwear::client {
 namespace {
@@ -32,10 +34,11 @@ profile::Profile LoadProfile(const std::string& name_or_file, profile::ProfileKi
     }
     return *p;
   }
-  const std::string text = ReadFileOrThrow(name_or_file);
-  auto r = profile::ParseProfileText(text, kind, name_or_file, "file: " + name_or_file);
-  if (!r.profile) throw CommandError{kExitUsage, what + ": " + name_or_file + ": " + r.error};
-  return *r.profile;
+  try {
+    return ReadProfileFile(name_or_file, kind, name_or_file);
+  } catch (const CommandError& e) {
+    throw CommandError{e.exit_code, what + ": " + e.message};
+  }
 }
 
 namespace {
@@ -437,21 +440,35 @@ void RegisterGeometryCommands(CLI::App& app) {
       std::printf("%-11s %-5s %s\n", name.c_str(), profile::KindName(p->kind), p->source.c_str());
     }
   });
-  auto show_name = std::make_shared<std::string>();
-  auto show_format = std::make_shared<std::string>("txt");
-  auto* show = profiles->add_subcommand("show", "Print a built-in profile");
-  show->add_option("NAME", *show_name, "built-in profile name")->required();
-  show->add_option("--format", *show_format, "txt (the import format) or json")
-      ->check(CLI::IsMember({"txt", "json"}))
+  struct ShowOptions {
+    std::string name, kind, format = "txt";
+  };
+  auto so = std::make_shared<ShowOptions>();
+  auto* show = profiles->add_subcommand(
+      "show", "Print a built-in profile or a profile file, in any of the formats");
+  show->add_option("NAME", so->name, "built-in profile name, or a profile file of any format")
+      ->required();
+  show->add_option("--kind", so->kind, "wheel or rail (for a file)")
+      ->check(CLI::IsMember({"wheel", "rail"}));
+  show->add_option("--format", so->format, "txt (the import format), json, simpack or miniprof")
+      ->check(CLI::IsMember({"txt", "json", "simpack", "miniprof"}))
       ->capture_default_str();
-  show->footer("Example:\n  wheelwear profiles show s1002 --format txt > s1002.txt");
-  show->callback([show_name, show_format]() {
-    const auto p = profile::BuiltinProfile(*show_name);
+  show->footer(
+      "Examples:\n  wheelwear profiles show s1002 --format txt > s1002.txt\n"
+      "  wheelwear profiles show worn.prw --kind wheel --format miniprof > worn.whl");
+  show->callback([so]() {
+    std::optional<profile::Profile> p = profile::BuiltinProfile(so->name);
     if (!p) {
-      throw CommandError{kExitUsage, "no built-in profile named '" + *show_name +
-                                         "' (see wheelwear profiles builtin)"};
+      if (!std::filesystem::is_regular_file(so->name)) {
+        throw CommandError{kExitUsage, "no built-in profile or file named '" + so->name +
+                                           "' (see wheelwear profiles builtin)"};
+      }
+      if (so->kind.empty()) throw CommandError{kExitUsage, "--kind: wheel or rail, for a file"};
+      p = ReadProfileFile(
+          so->name, so->kind == "rail" ? profile::ProfileKind::kRail : profile::ProfileKind::kWheel,
+          so->name);
     }
-    if (*show_format == "json") {
+    if (so->format == "json") {
       std::cout << json{{"name", p->name},
                         {"kind", profile::KindName(p->kind)},
                         {"source", p->source},
@@ -460,7 +477,9 @@ void RegisterGeometryCommands(CLI::App& app) {
                        .dump()
                 << "\n";
     } else {
-      std::cout << profile::FormatProfileText(*p);
+      const auto out_format = so->format == "txt" ? profile::ProfileFormat::kText
+                                                  : *profile::FormatFromName(so->format);
+      std::cout << profile::FormatProfile(*p, out_format);
     }
   });
 }

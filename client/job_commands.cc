@@ -520,7 +520,11 @@ void RegisterJobCommands(CLI::App& app, const GlobalOptions& global) {
   CLI::App* profiles = app.get_subcommand("profiles");
   auto uo = std::make_shared<UploadOptions>();
   auto* upload = profiles->add_subcommand("upload", "Store a profile file on the daemon");
-  upload->add_option("file", uo->file, "profile in the text format (docs/model.md)")->required();
+  upload
+      ->add_option("file", uo->file,
+                   "profile file: text, SIMPACK .prw/.prr or MiniProf .whl/.ban (found from "
+                   "its content; docs/cases.md)")
+      ->required();
   upload->add_option("--name", uo->name, "name to refer to it by in cases")->required();
   upload->add_option("--kind", uo->kind, "wheel or rail")
       ->required()
@@ -531,11 +535,8 @@ void RegisterJobCommands(CLI::App& app, const GlobalOptions& global) {
   upload->callback([&global, uo]() {
     const auto kind =
         uo->kind == "rail" ? profile::ProfileKind::kRail : profile::ProfileKind::kWheel;
-    auto r =
-        profile::ParseProfileText(ReadFileOrThrow(uo->file), kind, uo->name, "file: " + uo->file);
-    if (!r.profile) throw CommandError{kExitUsage, uo->file + ": " + r.error};
     v1::UploadProfileRequest request;
-    *request.mutable_profile() = jobspec::ProfileToProto(*r.profile);
+    *request.mutable_profile() = jobspec::ProfileToProto(ReadProfileFile(uo->file, kind, uo->name));
     request.set_overwrite(uo->overwrite);
     Call call = Connect(global);
     v1::Profile stored;

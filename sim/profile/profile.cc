@@ -115,13 +115,7 @@ ParseResult ParseProfileText(std::string_view text, ProfileKind kind, std::strin
     double v[2];
     for (int k = 0; k < 2; ++k) {
       const std::string& t = tokens[static_cast<size_t>(k)];
-      const char* first = t.data();
-      const char* last = t.data() + t.size();
-      if (*first == '+') ++first;
-      const auto [ptr, ec] = std::from_chars(first, last, v[k]);
-      if (ec == std::errc::result_out_of_range) return fail("'" + t + "' is out of range");
-      if (ec != std::errc() || ptr != last) return fail("'" + t + "' is not a number");
-      if (!std::isfinite(v[k])) return fail("'" + t + "' is not finite");
+      if (auto error = ParseNumber(t, &v[k])) return fail(*error);
     }
     if (p.y_m.size() >= kMaxPoints) {
       return fail("too many points (at most " + std::to_string(kMaxPoints) + ")");
@@ -131,6 +125,23 @@ ParseResult ParseProfileText(std::string_view text, ProfileKind kind, std::strin
     lines.push_back(line_no);
     if (pos > text.size()) break;
   }
+  return CheckParsedPoints(std::move(p), std::move(lines));
+}
+
+std::optional<std::string> ParseNumber(std::string_view token, double* out) {
+  const char* first = token.data();
+  const char* last = token.data() + token.size();
+  if (first != last && *first == '+') ++first;
+  const auto [ptr, ec] = std::from_chars(first, last, *out);
+  const std::string quoted = "'" + std::string(token) + "'";
+  if (ec == std::errc::result_out_of_range) return quoted + " is out of range";
+  if (ec != std::errc() || ptr != last) return quoted + " is not a number";
+  if (!std::isfinite(*out)) return quoted + " is not finite";
+  return std::nullopt;
+}
+
+ParseResult CheckParsedPoints(Profile p, std::vector<int> lines) {
+  ParseResult result;
   // Decreasing order is accepted and stored increasing.
   if (p.y_m.size() >= 2 && p.y_m.back() < p.y_m.front()) {
     std::reverse(p.y_m.begin(), p.y_m.end());

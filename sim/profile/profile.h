@@ -46,6 +46,13 @@ struct ParseResult {
 ParseResult ParseProfileText(std::string_view text, ProfileKind kind, std::string name,
                              std::string source);
 
+// For the readers of every format (formats.h). ParseNumber reads one number ('+' allowed, finite)
+// or says why it is not one. CheckParsedPoints orders the points read by increasing y, checks
+// them (ValidateProfile, a monotonic y, no self-crossing) and names the source line of a bad
+// point: lines[i] is the line point i was read from.
+std::optional<std::string> ParseNumber(std::string_view token, double* out);
+ParseResult CheckParsedPoints(Profile p, std::vector<int> lines);
+
 // The text format, with a header of comments naming the profile and the convention.
 std::string FormatProfileText(const Profile& profile);
 

@@ -187,6 +187,54 @@ TEST(CliProfiles, BuiltinListAndShowRoundTrip) {
   }
 }
 
+// Profile files in the SIMPACK and MiniProf formats, found from their content: shown in any
+// format, converted, and used by the geometry command. The SIMPACK S1002 and UIC 60 are the
+// Manchester benchmark's (tests/data/profiles).
+TEST(CliProfiles, SimpackAndMiniProfFilesConvertAndServeTheGeometry) {
+  const std::string prw = DataFile("profiles/S1002_v3.prw");
+  const std::string prr = DataFile("profiles/UIC60_v3.prr");
+  const auto as_json = Cli({"profiles", "show", prw, "--kind", "wheel", "--format", "json"});
+  ASSERT_EQ(as_json.exit_code, 0) << as_json.err;
+  const auto simpack = nlohmann::json::parse(as_json.out);
+  ASSERT_EQ(simpack["y_m"].size(), 399u);
+  EXPECT_NEAR(simpack["y_m"][0].get<double>(), -0.069612628, 1e-12);
+  EXPECT_EQ(simpack["kind"], "wheel");
+
+  TempDir dir;
+  const auto whl = (dir.path() / "s1002-copy.txt").string();  // the name says nothing
+  const auto to_miniprof =
+      Cli({"profiles", "show", prw, "--kind", "wheel", "--format", "miniprof"});
+  ASSERT_EQ(to_miniprof.exit_code, 0) << to_miniprof.err;
+  std::ofstream(whl) << to_miniprof.out;
+  const auto back = Cli({"profiles", "show", whl, "--kind", "wheel", "--format", "json"});
+  ASSERT_EQ(back.exit_code, 0) << back.err;
+  const auto miniprof = nlohmann::json::parse(back.out);
+  ASSERT_EQ(miniprof["y_m"].size(), simpack["y_m"].size());
+  for (size_t i = 0; i < miniprof["y_m"].size(); ++i) {
+    EXPECT_NEAR(miniprof["y_m"][i].get<double>(), simpack["y_m"][i].get<double>(), 1e-9);
+    EXPECT_NEAR(miniprof["z_m"][i].get<double>(), simpack["z_m"][i].get<double>(), 1e-9);
+  }
+
+  // The benchmark's rail is already inclined 1:40: no cant is added.
+  const auto g = Cli({"geometry", "--wheel", whl, "--rail", prr, "--setup", "en", "--cant-rad", "0",
+                      "--format", "json", "--max-shift-m", "0.005"});
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  EXPECT_EQ(nlohmann::json::parse(g.out)["rows"].size(), 101u);
+
+  const auto wrong_kind = Cli({"profiles", "show", prw, "--kind", "rail"});
+  EXPECT_EQ(wrong_kind.exit_code, 2);
+  EXPECT_THAT(wrong_kind.err, HasSubstr("line 12: header.type says a wheel profile, not a rail"));
+  const auto no_kind = Cli({"profiles", "show", prw});
+  EXPECT_EQ(no_kind.exit_code, 2);
+  EXPECT_THAT(no_kind.err, HasSubstr("--kind"));
+  const auto bad = (dir.path() / "bad.prw").string();
+  std::ofstream(bad) << "header.begin\n type = 1\nheader.end\nspline.begin\n units.len.f = -1\n";
+  const auto r = Cli({"geometry", "--wheel", bad});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("line 5: units.len.f must be positive"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
 TEST(CliGeometry, ErrorsExitTwoWithOneLine) {
   TempDir dir;
   const auto bad = (dir.path() / "bad.txt").string();
@@ -198,7 +246,7 @@ TEST(CliGeometry, ErrorsExitTwoWithOneLine) {
            {{"geometry", "--max-shift-m", "0"}, "--max-shift-m"},
            {{"geometry", "--flange-back-distance-m", "2"}, "--flange-back-distance-m"},
            {{"geometry", "--format", "xml"}, "--format"},
-           {{"profiles", "show", "nope"}, "no built-in profile named 'nope'"}}) {
+           {{"profiles", "show", "nope"}, "no built-in profile or file named 'nope'"}}) {
     const auto r = Cli(args);
     EXPECT_EQ(r.exit_code, 2) << message;
     EXPECT_THAT(r.err, HasSubstr(message));
