@@ -67,8 +67,8 @@ BENCHMARK(BM_FastsimFullSlip);
 void BM_WheelRailHertz(benchmark::State& state) {
   double r = 0.42;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        CalcWheelRailHertz(r, std::numeric_limits<double>::infinity(), 0.254, 70e3, 206.8e9, 0.3));
+    benchmark::DoNotOptimize(CalcWheelRailHertz(r, 0.0, std::numeric_limits<double>::infinity(),
+                                                0.254, 70e3, 206.8e9, 0.3));
     r = r == 0.42 ? 0.4201 : 0.42;
   }
 }

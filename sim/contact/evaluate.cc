@@ -80,7 +80,7 @@ ContactEvaluation EvaluateContact(const ContactCase& c, FastsimField* field) {
   } else {
     const double youngs = 2.0 * c.shear_modulus_pa * (1.0 + c.poisson_ratio);
     const HertzResult h =
-        CalcWheelRailHertz(*c.rolling_radius_m, *c.wheel_transverse_radius_m,
+        CalcWheelRailHertz(*c.rolling_radius_m, c.contact_angle_rad, *c.wheel_transverse_radius_m,
                            *c.rail_transverse_radius_m, c.normal_force_n, youngs, c.poisson_ratio);
     out.hertz = h.condition;
     if (!h.ok()) return out;

@@ -28,6 +28,7 @@ struct ContactCase {
   std::optional<double> a_m;
   std::optional<double> b_m;
   std::optional<double> rolling_radius_m;
+  double contact_angle_rad = 0;  // for the wheel's rolling curvature, cos(delta) / r
   std::optional<double> wheel_transverse_radius_m;  // negative where the wheel is concave
   std::optional<double> rail_transverse_radius_m;
 };

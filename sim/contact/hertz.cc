@@ -133,15 +133,17 @@ HertzResult CalcHertzFromCurvatures(double curvature_a_per_m, double curvature_b
   return result;
 }
 
-HertzResult CalcWheelRailHertz(double rolling_radius_m, double wheel_transverse_radius_m,
-                               double rail_transverse_radius_m, double normal_force_n,
-                               double youngs_modulus_pa, double poisson_ratio) {
-  if (!(rolling_radius_m > 0) || std::isnan(wheel_transverse_radius_m) ||
-      std::isnan(rail_transverse_radius_m) || wheel_transverse_radius_m == 0 ||
-      rail_transverse_radius_m == 0 || !(poisson_ratio >= 0 && poisson_ratio < 0.5)) {
+HertzResult CalcWheelRailHertz(double rolling_radius_m, double contact_angle_rad,
+                               double wheel_transverse_radius_m, double rail_transverse_radius_m,
+                               double normal_force_n, double youngs_modulus_pa,
+                               double poisson_ratio) {
+  if (!(rolling_radius_m > 0) || !(std::abs(contact_angle_rad) < 0.5 * std::numbers::pi) ||
+      std::isnan(wheel_transverse_radius_m) || std::isnan(rail_transverse_radius_m) ||
+      wheel_transverse_radius_m == 0 || rail_transverse_radius_m == 0 ||
+      !(poisson_ratio >= 0 && poisson_ratio < 0.5)) {
     return {};
   }
-  const double a = 0.5 / rolling_radius_m;
+  const double a = 0.5 * std::cos(contact_angle_rad) / rolling_radius_m;  // Meusnier
   const double b = 0.5 * (1.0 / wheel_transverse_radius_m + 1.0 / rail_transverse_radius_m);
   const double e_star =
       EffectiveModulus(youngs_modulus_pa, poisson_ratio, youngs_modulus_pa, poisson_ratio);

@@ -45,11 +45,15 @@ double EffectiveModulus(double youngs_1_pa, double poisson_1, double youngs_2_pa
 HertzResult CalcHertzFromCurvatures(double curvature_a_per_m, double curvature_b_per_m,
                                     double normal_force_n, double effective_modulus_pa);
 
-// For a wheel on a straight rail of the same material. A wheel profile concave at the contact has
-// a negative transverse radius; an infinite radius (a flat, a cone) is given as +/-inf.
-HertzResult CalcWheelRailHertz(double rolling_radius_m, double wheel_transverse_radius_m,
-                               double rail_transverse_radius_m, double normal_force_n,
-                               double youngs_modulus_pa, double poisson_ratio);
+// For a wheel on a straight rail of the same material, touching at contact angle delta (between
+// the contact normal and the wheel's radial plane through the point). A wheel profile concave at
+// the contact has a negative transverse radius; an infinite radius (a flat, a cone) is given as
+// +/-inf. The wheel's curvature along the rolling direction is cos(delta) / r (Meusnier's theorem
+// on its surface of revolution): on a 70 deg flank a third of 1 / r.
+HertzResult CalcWheelRailHertz(double rolling_radius_m, double contact_angle_rad,
+                               double wheel_transverse_radius_m, double rail_transverse_radius_m,
+                               double normal_force_n, double youngs_modulus_pa,
+                               double poisson_ratio);
 
 // The shape alone: the ratio g = minor/major semi-axis for curvatures of ratio
 // larger/smaller >= 1 (1 for a circle), and the coefficients m, n of the semi-axes

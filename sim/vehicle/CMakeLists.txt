@@ -1,4 +1,5 @@
-add_library(wheelwear_sim_vehicle STATIC half_car.cc dynamics.cc)
+add_library(wheelwear_sim_vehicle STATIC half_car.cc dynamics.cc wheel_rail_forces.cc)
 target_include_directories(wheelwear_sim_vehicle PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(wheelwear_sim_vehicle PUBLIC wheelwear_sim_geometry wheelwear_sim_contact wheelwear_sim_track)
+target_link_libraries(wheelwear_sim_vehicle PUBLIC wheelwear_sim_geometry wheelwear_sim_contact wheelwear_sim_track
+  Eigen3::Eigen)
 wheelwear_project_target(wheelwear_sim_vehicle)

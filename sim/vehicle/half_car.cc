@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "sim/contact/hertz.h"
 #include "sim/core/units.h"
+#include "sim/vehicle/wheel_rail_forces.h"
 
 namespace wheelwear::vehicle {
 namespace {
@@ -118,9 +120,9 @@ void HalfCarModel::EvaluateWheel(const geometry::GeometryLookup& g, bool left,
   }
   const double wheel_r = left ? g.left_wheel_radius_m : g.right_wheel_radius_m;
   const double rail_r = left ? g.left_rail_radius_m : g.right_rail_radius_m;
-  contact::HertzResult h =
-      contact::CalcWheelRailHertz(c->rolling_radius_m, wheel_r, rail_r, normal_force_n,
-                                  setup_.material.youngs_modulus_pa, setup_.material.poisson_ratio);
+  contact::HertzResult h = contact::CalcWheelRailHertz(
+      c->rolling_radius_m, c->contact_angle_rad, wheel_r, rail_r, normal_force_n,
+      setup_.material.youngs_modulus_pa, setup_.material.poisson_ratio);
   // Conformal contact: no Hertz solution (a non-positive relative curvature), or a patch more
   // than 20 times wider than long, beyond which one constant curvature across it (Hertz) and
   // Kalker's coefficients no longer describe it: the case that stopped the thesis' program.
@@ -130,7 +132,8 @@ void HalfCarModel::EvaluateWheel(const geometry::GeometryLookup& g, bool left,
     // relative transverse radius of 10 m) so that the step completes; the run reports it.
     const double e_star = setup_.material.youngs_modulus_pa /
                           (2 * (1 - setup_.material.poisson_ratio * setup_.material.poisson_ratio));
-    h = contact::CalcHertzFromCurvatures(0.5 / c->rolling_radius_m, 0.05, normal_force_n, e_star);
+    h = contact::CalcHertzFromCurvatures(0.5 * std::cos(c->contact_angle_rad) / c->rolling_radius_m,
+                                         0.05, normal_force_n, e_star);
   }
   c->a_m = h.patch.a_m;
   c->b_m = h.patch.b_m;
@@ -155,7 +158,6 @@ HalfCarModel::Wheelset HalfCarModel::WheelsetForces(int index, double y_abs, dou
                                                     double x_track, Snapshot* snapshot) const {
   const double v = setup_.speed_m_per_s;
   const double r0 = r0_[index];
-  const double omega = v / r0;
   const double y_rail = alignment_->LateralM(x_track);
   const double rail_slope = alignment_->Slope(x_track);
   const double y_rel = y_abs - y_rail;
@@ -175,61 +177,67 @@ HalfCarModel::Wheelset HalfCarModel::WheelsetForces(int index, double y_abs, dou
   r.contact_angle_rad = g.right_contact_angle_rad;
   l.flange_contact = l.contact_angle_rad >= setup_.flange_contact_angle_rad;
   r.flange_contact = r.contact_angle_rad >= setup_.flange_contact_angle_rad;
-  // Creepages (B.17)-(B.19), (B.29)-(B.31), with each contact's own lateral arm for A. The
-  // lateral creepage uses absolute rates: on misaligned track y_dot_rail / V cancels the rails'
-  // direction in psi_rel (docs/model.md).
-  const double arm_l = g.left_arm_m, arm_r = g.right_arm_m;
-  l.creep_x =
-      (v * (1 - l.rolling_radius_m / r0) - beta_dot * l.rolling_radius_m - arm_l * psi_dot) / v;
-  r.creep_x =
-      (v * (1 - r.rolling_radius_m / r0) - beta_dot * r.rolling_radius_m + arm_r * psi_dot) / v;
-  l.creep_y = (y_dot_abs + l.rolling_radius_m * phi_dot - v * psi) / v;
-  r.creep_y = (y_dot_abs + r.rolling_radius_m * phi_dot - v * psi) / v;
-  l.spin_per_m = (psi_dot - omega * l.contact_angle_rad) / v;
-  r.spin_per_m = (psi_dot + omega * r.contact_angle_rad) / v;
+  // The contacts' frames, and their creepages as the rigid slip of the wheels on the rails, exact
+  // at any contact angle (wheel_rail_forces.h), in the rails' direction: on misaligned track the
+  // rates are relative to the rails and the yaw is psi_rel.
+  const ContactPoint cl{true, g.left_arm_m, l.rolling_radius_m, l.contact_angle_rad};
+  const ContactPoint cr{false, g.right_arm_m, r.rolling_radius_m, r.contact_angle_rad};
+  const ContactFrame fl = MakeContactFrame(cl, phi, psi_rel);
+  const ContactFrame fr = MakeContactFrame(cr, phi, psi_rel);
+  WheelsetMotion motion;
+  motion.speed_m_per_s = v;
+  motion.nominal_radius_m = r0;
+  motion.lateral_velocity_m_per_s = y_dot_rel;
+  motion.roll_rate_rad_per_s = phi_dot;
+  motion.yaw_rate_rad_per_s = psi_dot;
+  motion.spin_perturbation_rad_per_s = beta_dot;
+  for (auto [f, w] : {std::pair{&fl, &l}, std::pair{&fr, &r}}) {
+    const Creepages k = ExactCreepages(*f, motion);
+    w->creep_x = k.longitudinal;
+    w->creep_y = k.lateral;
+    w->spin_per_m = k.spin_per_m;
+  }
 
-  // Normal loads by (A.67)-(A.68): static share, roll and the lateral creep forces' load
-  // transfer; the creep forces depend on the loads, so one correction pass where they move.
+  // Normal loads: the wheelset's vertical and roll equilibrium with the contacts' full forces.
+  // The creep forces depend on the loads: FASTSIM at the loads of the normal forces alone, then
+  // the equilibrium with each contact's forces in proportion to its load, the forces carried to
+  // the new loads in that proportion. That is exact in full slip (F = mu N) and within a third of
+  // the load's change in partial slip (F ~ N^(2/3)). A second FASTSIM at the new loads would
+  // compound FASTSIM's cell-by-cell kinks and spoil the integrator's convergence with the step
+  // (StepRefinementConvergesDespiteTheSlider), at twice the cost.
   const double w = wheelset_load_n_;
-  const double gamma_l = l.contact_angle_rad + phi, gamma_r = r.contact_angle_rad - phi;
-  const double half_track = 0.5 * (arm_l + arm_r);
-  auto loads = [&](double fyl, double fyr, double* nl, double* nr) {
-    const double transfer =
-        0.5 * phi * (fyl - fyr) -
-        (r.rolling_radius_m * fyr + l.rolling_radius_m * fyl) / (2 * half_track);
-    *nl = (0.5 * w + transfer) / std::cos(gamma_l);
-    *nr = (0.5 * w - transfer) / std::cos(gamma_r);
-  };
-  double nl, nr;
-  loads(0.0, 0.0, &nl, &nr);
+  const auto [nl, nr] = EquilibriumNormalLoads(fl, fr, {}, {}, w);
   EvaluateWheel(g, true, nl, &l);
   EvaluateWheel(g, false, nr, &r);
-  double nl2, nr2;
-  loads(l.fy_n, r.fy_n, &nl2, &nr2);
-  if (std::abs(nl2 - nl) > 0.02 * nl) EvaluateWheel(g, true, std::max(0.0, nl2), &l);
-  if (std::abs(nr2 - nr) > 0.02 * nr) EvaluateWheel(g, false, std::max(0.0, nr2), &r);
-  nl = l.normal_force_n;
-  nr = r.normal_force_n;
+  auto per_newton = [](const WheelContact& c) {
+    if (!(c.normal_force_n > 0)) return ContactForces{};
+    const double k = 1.0 / c.normal_force_n;
+    return ContactForces{1.0, c.fx_n * k, c.fy_n * k, c.mz_n_m * k};
+  };
+  const auto [nl2, nr2] = EquilibriumNormalLoads(fl, fr, per_newton(l), per_newton(r), w);
+  for (auto [c, n] : {std::pair{&l, nl2}, std::pair{&r, nr2}}) {
+    if (!(c->normal_force_n > 0)) {
+      EvaluateWheel(g, c == &l, n, c);  // touching down: evaluate afresh
+      continue;
+    }
+    const double k = n / c->normal_force_n;
+    c->normal_force_n = n;
+    c->fx_n *= k;
+    c->fy_n *= k;
+    c->mz_n_m *= k;
+  }
 
+  // The wheelset's lateral force, yaw moment and spin-perturbation torque (A.50): the contacts'
+  // forces and moments projected exactly (docs/model.md, "Contact at any angle").
+  const auto wrench = [](const ContactFrame& f, const WheelContact& c) {
+    return ContactWrench(f, {c.normal_force_n, c.fx_n, c.fy_n, c.mz_n_m});
+  };
+  const Wrench wl = wrench(fl, l), wr = wrench(fr, r);
+  const Eigen::Vector3d moment = wl.moment_n_m + wr.moment_n_m;
   Wheelset out;
-  // Lateral force (A.75), with the contact-plane projections kept exact: its small-angle form
-  // -W ((delta_L - delta_R)/2 + phi) halves the flange force at 70 deg.
-  out.lateral_force_n = (l.fx_n + r.fx_n) * psi_rel + l.fy_n * std::cos(gamma_l) +
-                        r.fy_n * std::cos(gamma_r) - nl * std::sin(gamma_l) +
-                        nr * std::sin(gamma_r);
-  // Yaw moment (A.76)/(3.9): longitudinal forces at their arms, their roll terms, the spin
-  // moments and the normal loads' yaw term.
-  out.yaw_moment_n_m = r.fx_n * arm_r - l.fx_n * arm_l -
-                       (r.fx_n * r.rolling_radius_m + l.fx_n * l.rolling_radius_m) * phi +
-                       l.mz_n_m + r.mz_n_m +
-                       half_track * psi_rel * w * 0.5 * (l.contact_angle_rad + r.contact_angle_rad);
-  // Spin perturbation (A.50): the longitudinal forces' torque about the axle, the normal loads'
-  // components through the yaw, and the spin moments' tilt.
-  out.spin_moment_n_m = -(l.rolling_radius_m * l.fx_n + r.rolling_radius_m * r.fx_n) +
-                        psi_rel * (r.rolling_radius_m * nr * std::sin(gamma_r) -
-                                   l.rolling_radius_m * nl * std::sin(gamma_l)) +
-                        half_track * psi_rel * (nl * std::cos(gamma_l) - nr * std::cos(gamma_r)) -
-                        l.mz_n_m * std::sin(gamma_l) + r.mz_n_m * std::sin(gamma_r);
+  out.lateral_force_n = wl.force_n.y() + wr.force_n.y();
+  out.yaw_moment_n_m = moment.z();
+  out.spin_moment_n_m = moment.dot(AxleDirection(phi, psi_rel));
   if (snapshot != nullptr) {
     snapshot->wheels[static_cast<size_t>(2 * index)] = l;
     snapshot->wheels[static_cast<size_t>(2 * index + 1)] = r;

@@ -1,3 +1,4 @@
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -32,7 +33,8 @@ TEST(Hertz, TwoSpheresMatchTheClosedForm) {
 // transverse radius R, this checks the wheel/rail mapping of the curvatures too.
 TEST(Hertz, CrossedCylindersOfEqualRadiusGiveACircle) {
   const double r = 0.3, n = 50e3, e = 206.8e9, nu = 0.3;
-  const HertzResult h = CalcWheelRailHertz(r, std::numeric_limits<double>::infinity(), r, n, e, nu);
+  const HertzResult h =
+      CalcWheelRailHertz(r, 0.0, std::numeric_limits<double>::infinity(), r, n, e, nu);
   ASSERT_TRUE(h.ok());
   const double e_star = e / (2 * (1 - nu * nu));
   const double a = std::cbrt(3 * n * r / (4 * e_star));
@@ -107,16 +109,54 @@ TEST(Hertz, LoadRelationHoldsFromOneTwentiethToTwenty) {
 }
 
 // Conformal or concave contact is a typed condition, never NaN (the thesis' program stopped here).
+// Meusnier's theorem on the wheel, a surface of revolution: touching at contact angle delta, its
+// curvature along the rolling direction is cos(delta) / r, not 1 / r. Here from the surface
+// itself: a cone of radius R(y) = r - y tan(delta), the points (R sin t, y, -R cos t), its
+// normal curvature along t at t = 0 by central differences (second fundamental form over the
+// first). On a 70 deg flank the patch is then about a third longer than with 1 / r.
+TEST(Hertz, WheelCurvatureAlongTheRollingDirectionIsMeusniers) {
+  const double r = 0.42, delta = 70.0 * std::numbers::pi / 180.0, h = 1e-4;
+  auto point = [&](double t, double y) {
+    const double radius = r - y * std::tan(delta);
+    return std::array<double, 3>{radius * std::sin(t), y, -radius * std::cos(t)};
+  };
+  const auto p0 = point(0, 0), pp = point(h, 0), pm = point(-h, 0), yp = point(0, h),
+             ym = point(0, -h);
+  double rt[3], rtt[3], ry[3];
+  for (size_t i = 0; i < 3; ++i) {
+    rt[i] = (pp[i] - pm[i]) / (2 * h);
+    rtt[i] = (pp[i] - 2 * p0[i] + pm[i]) / (h * h);
+    ry[i] = (yp[i] - ym[i]) / (2 * h);
+  }
+  // The outward unit normal, rt x ry normalised, and the curvature II(t, t) / I(t, t).
+  double n[3] = {rt[1] * ry[2] - rt[2] * ry[1], rt[2] * ry[0] - rt[0] * ry[2],
+                 rt[0] * ry[1] - rt[1] * ry[0]};
+  const double norm = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  const double rt2 = rt[0] * rt[0] + rt[1] * rt[1] + rt[2] * rt[2];
+  const double kappa = std::abs(rtt[0] * n[0] + rtt[1] * n[1] + rtt[2] * n[2]) / norm / rt2;
+  ASSERT_NEAR(kappa * r / std::cos(delta), 1.0, 1e-6);
+  const double e_star = EffectiveModulus(206.8e9, 0.3, 206.8e9, 0.3);
+  const HertzResult wheel = CalcWheelRailHertz(r, delta, std::numeric_limits<double>::infinity(),
+                                               0.013, 60e3, 206.8e9, 0.3);
+  const HertzResult surface = CalcHertzFromCurvatures(0.5 * kappa, 0.5 / 0.013, 60e3, e_star);
+  ASSERT_TRUE(wheel.ok());
+  EXPECT_NEAR(wheel.patch.a_m / surface.patch.a_m, 1.0, 1e-5);
+  EXPECT_NEAR(wheel.patch.b_m / surface.patch.b_m, 1.0, 1e-5);
+  const HertzResult flat_rolling = CalcWheelRailHertz(
+      r, 0.0, std::numeric_limits<double>::infinity(), 0.013, 60e3, 206.8e9, 0.3);
+  EXPECT_GT(wheel.patch.a_m / flat_rolling.patch.a_m, 1.3);
+}
+
 TEST(Hertz, ConformalAndConcaveContactAreReportedNotComputed) {
   // Wheel hollow exactly as curved as the rail: B = 0.
-  HertzResult h = CalcWheelRailHertz(0.42, -0.3, 0.3, 50e3, 206.8e9, 0.3);
+  HertzResult h = CalcWheelRailHertz(0.42, 0.0, -0.3, 0.3, 50e3, 206.8e9, 0.3);
   EXPECT_EQ(h.condition, HertzCondition::kNonPositiveCurvature);
   // Wheel more curved than the rail: B < 0.
-  h = CalcWheelRailHertz(0.42, -0.2, 0.3, 50e3, 206.8e9, 0.3);
+  h = CalcWheelRailHertz(0.42, 0.0, -0.2, 0.3, 50e3, 206.8e9, 0.3);
   EXPECT_EQ(h.condition, HertzCondition::kNonPositiveCurvature);
   EXPECT_FALSE(std::isnan(h.patch.a_m));
   // Nearly conformal but still convex: a long, finite ellipse.
-  h = CalcWheelRailHertz(0.42, -0.31, 0.3, 50e3, 206.8e9, 0.3);
+  h = CalcWheelRailHertz(0.42, 0.0, -0.31, 0.3, 50e3, 206.8e9, 0.3);
   ASSERT_TRUE(h.ok());
   EXPECT_GT(h.patch.b_m, h.patch.a_m);
   EXPECT_TRUE(std::isfinite(h.patch.b_m));
@@ -127,7 +167,8 @@ TEST(Hertz, InvalidInputIsReported) {
   EXPECT_EQ(
       CalcHertzFromCurvatures(1, std::numeric_limits<double>::quiet_NaN(), 1e3, 1e11).condition,
       HertzCondition::kInvalidInput);
-  EXPECT_EQ(CalcWheelRailHertz(0, 1, 1, 1e3, 2e11, 0.3).condition, HertzCondition::kInvalidInput);
+  EXPECT_EQ(CalcWheelRailHertz(0, 0.0, 1, 1, 1e3, 2e11, 0.3).condition,
+            HertzCondition::kInvalidInput);
   EXPECT_STRNE(Describe(HertzCondition::kNonPositiveCurvature), "ok");
 }
 

@@ -227,7 +227,7 @@ LinearSystem LinearModel(const Rig& rig) {
   const double w = WheelsetLoadN(p);
   const double n0 = 0.5 * w / std::cos(delta0);
   const contact::HertzResult h =
-      contact::CalcWheelRailHertz(r0, g0.left_wheel_radius_m, g0.left_rail_radius_m, n0,
+      contact::CalcWheelRailHertz(r0, delta0, g0.left_wheel_radius_m, g0.left_rail_radius_m, n0,
                                   mat.youngs_modulus_pa, mat.poisson_ratio);
   const double c = std::sqrt(h.patch.a_m * h.patch.b_m);
   const contact::KalkerCoefficients k =
@@ -360,8 +360,12 @@ TEST(HalfCar, JacobianAgreesWithAnIndependentLinearModel) {
     const Eigen::VectorXcd lin =
         Eigen::EigenSolver<Eigen::MatrixXd>(LinearModel(rig).a, false).eigenvalues();
     std::vector<std::complex<double>> a(jac.begin(), jac.end()), b(lin.begin(), lin.end());
+    // By imaginary part, with round-off (1e-9) counted as real: a zero eigenvalue of the
+    // finite-difference Jacobian may come out at -1e-14 i.
     auto by_imag = [](const std::complex<double>& x, const std::complex<double>& y) {
-      return x.imag() != y.imag() ? x.imag() < y.imag() : x.real() < y.real();
+      const double xi = std::abs(x.imag()) < 1e-9 ? 0.0 : x.imag();
+      const double yi = std::abs(y.imag()) < 1e-9 ? 0.0 : y.imag();
+      return xi != yi ? xi < yi : x.real() < y.real();
     };
     std::sort(a.begin(), a.end(), by_imag);
     std::sort(b.begin(), b.end(), by_imag);
@@ -511,14 +515,16 @@ TEST(HalfCar, CalibrationRegressionAt45MphOnThesisRunsTrackTheEmptyCarStaysClear
 
 // A regression check of the thesis' statement as our set-up reproduces it, not a validation of
 // the hunting speed. The thesis: at 80 mph the empty car hunts, a sustained limit cycle reaching
-// the flange. Our hunting is subcritical (linear critical speed 85.9 mph), so it shows only when
-// disturbed: on perfect track, started 7 mm off centre (0.36 mm below the calibrated flange onset
-// of 7.36 mm), the truck keeps swinging out to the onset at 80 mph, where the rolling radius
-// difference rises steeply and bounds it, while at 45 mph the same start dies away. This needs
-// FASTSIM 30 x 30: this close to the hunting threshold (80 mph with 30 x 30, 82 with 10 x 10,
-// docs/model.md) the creep forces must be converged, and 10 x 10 overestimates them by up to 3 %
-// in partial slip, enough to let the motion die away.
-TEST(HalfCar, CalibrationRegressionAt80MphFromNearTheFlangeTheEmptyCarHuntsInALimitCycle) {
+// the flange. Our hunting is subcritical (linear critical speed about 86 mph), so it shows only
+// when disturbed: on perfect track, started 7 mm off centre (0.36 mm below the calibrated flange
+// onset of 7.36 mm), the truck keeps swinging out to the onset, where the rolling radius
+// difference rises steeply and bounds it, while at 45 mph the same start dies away. With the
+// contact forces exact at any contact angle (the flange's normal and creep forces in the
+// wheelset's roll equilibrium) that threshold lies between 80 and 82 mph, 1-2 mph above the
+// thesis' 80 mph (docs/model.md, "Vehicle dynamics"): the test runs at 82 mph. It needs FASTSIM
+// 30 x 30: this close to the threshold the creep forces must be converged, and 10 x 10
+// overestimates them by up to 3 % in partial slip.
+TEST(HalfCar, CalibrationRegressionAt82MphFromNearTheFlangeTheEmptyCarHuntsInALimitCycle) {
   auto last_seconds_peak = [](double mph, int grid) {
     Rig rig(units::MphToMetresPerSecond(mph));
     rig.setup.fastsim_nx = rig.setup.fastsim_ny = grid;
@@ -537,15 +543,15 @@ TEST(HalfCar, CalibrationRegressionAt80MphFromNearTheFlangeTheEmptyCarHuntsInALi
     EXPECT_EQ(run.summary().termination, Termination::kCompleted) << run.summary().reason;
     return peak;
   };
-  Rig rig(35.7632);
+  Rig rig(units::MphToMetresPerSecond(82));
   const double onset =
       std::min(*rig.table.flange_contact_onset_left_m(), *rig.table.flange_contact_onset_right_m());
-  const double hunting = last_seconds_peak(80, 30);
+  const double hunting = last_seconds_peak(82, 30);
   EXPECT_GT(hunting, 7.0e-3);           // as it started: sustained
   EXPECT_NEAR(hunting, onset, 0.3e-3);  // out to the flange at every swing
   const double calm = last_seconds_peak(45, 10);
   EXPECT_LT(calm, 1.5e-3);
-  std::printf("from 7 mm: 80 mph peak %.2f mm over 5-8 s (flange onset %.2f mm); 45 mph %.2f mm\n",
+  std::printf("from 7 mm: 82 mph peak %.2f mm over 5-8 s (flange onset %.2f mm); 45 mph %.2f mm\n",
               1e3 * hunting, 1e3 * onset, 1e3 * calm);
 }
 

@@ -59,8 +59,8 @@ TEST(ProfileFormats, SimpackS1002LiesOnTheEn13715Definition) {
   for (size_t i = 0; i < wheel.y_m.size(); ++i) {
     const double y = wheel.y_m[i], h = 1e-5;
     const double slope = (ZAt(reference, y + h) - ZAt(reference, y - h)) / (2 * h);
-    worst = std::max(worst,
-                     std::abs(wheel.z_m[i] - ZAt(reference, y)) / std::sqrt(1 + slope * slope));
+    worst =
+        std::max(worst, std::abs(wheel.z_m[i] - ZAt(reference, y)) / std::sqrt(1 + slope * slope));
   }
   EXPECT_LT(worst, 1e-6);
   // The flange tip, 28 mm below the tread datum at S = -55 mm.

@@ -1,0 +1,82 @@
+// A wheel's contact with its rail inside the wheelset, exact at any contact angle: the contact's
+// frame, its creepages, the force and moment it puts on the wheelset, and the normal loads that
+// hold the wheelset in vertical and roll equilibrium (docs/model.md, "Contact at any angle").
+//
+// Track axes: x forward, y to the left, z up, from the wheelset's centre. The wheelset rolls by
+// phi about x (its left side up for phi > 0) and yaws by psi about z relative to the rails. A
+// contact at contact angle delta (in the wheelset's frame, towards its flange) lies in a plane
+// inclined by gamma = delta + phi on the left and delta - phi on the right; its normal is the
+// rail's, fixed in the track (a rail is a cylinder along x).
+#pragma once
+
+#include <array>
+
+#include <Eigen/Core>
+
+namespace wheelwear::vehicle {
+
+// Where a wheel touches, from the contact tables.
+struct ContactPoint {
+  bool left = true;
+  double arm_m = 0;  // lateral distance from the wheelset's centre line, > 0
+  double rolling_radius_m = 0;
+  double contact_angle_rad = 0;  // delta, wheelset frame
+};
+
+// The contact's frame in track axes: the contact point from the wheelset's centre (where the
+// wheel's normal is the rail's), the normal from the rail into the wheel, the rolling direction
+// (the wheel's circumferential direction there, in the contact plane) and the lateral direction
+// in the plane (normal x rolling), along which FASTSIM's fy acts.
+struct ContactFrame {
+  Eigen::Vector3d position_m, normal, rolling, lateral;
+  Eigen::Vector3d axle;        // the wheelset's axle direction
+  double plane_angle_rad = 0;  // gamma
+};
+ContactFrame MakeContactFrame(const ContactPoint& c, double roll_rad, double yaw_rad);
+
+// The wheelset's axle direction in track axes.
+Eigen::Vector3d AxleDirection(double roll_rad, double yaw_rad);
+
+// The wheelset's motion relative to the rails, for its creepages.
+struct WheelsetMotion {
+  double speed_m_per_s = 0;             // V along the track
+  double nominal_radius_m = 0;          // r0: Omega = V / r0 + beta' rolls free of creep
+  double lateral_velocity_m_per_s = 0;  // relative to the rails
+  double roll_rate_rad_per_s = 0;
+  double yaw_rate_rad_per_s = 0;
+  double spin_perturbation_rad_per_s = 0;  // beta' of (A.50)
+};
+
+struct Creepages {
+  double longitudinal = 0, lateral = 0, spin_per_m = 0;
+};
+
+// The rigid slip of the wheel's material on the rail over V, in the contact's frame: the
+// velocity (V, y', z') + w x p of the material at the contact point p, with w = Omega along the
+// axle plus the yaw and roll rates, and z' whatever keeps the wheel on the rail (no slip along
+// the normal, the thesis' (B.12)); the spin is w along the normal. At zero yaw and roll these are
+// (B.17), (y' + r phi') / (V cos gamma) and (psi' cos gamma -/+ Omega sin delta) / V.
+Creepages ExactCreepages(const ContactFrame& frame, const WheelsetMotion& m);
+
+// What the rail exerts on the wheel, in the contact frame (FASTSIM's signs).
+struct ContactForces {
+  double normal_n = 0, fx_n = 0, fy_n = 0, mz_n_m = 0;
+};
+
+// Force and moment about the wheelset's centre, track axes.
+struct Wrench {
+  Eigen::Vector3d force_n = Eigen::Vector3d::Zero();
+  Eigen::Vector3d moment_n_m = Eigen::Vector3d::Zero();
+};
+Wrench ContactWrench(const ContactFrame& frame, const ContactForces& forces);
+
+// The normal loads {left, right} under which the two contacts carry the wheelset's vertical load
+// W with no roll moment about its centre (the suspension's loads act there), given each
+// contact's creep forces and spin moment per newton of its normal load. A negative load (the
+// wheel would lift) is set to zero and the other carries W alone.
+std::array<double, 2> EquilibriumNormalLoads(const ContactFrame& left, const ContactFrame& right,
+                                             const ContactForces& left_per_newton,
+                                             const ContactForces& right_per_newton,
+                                             double vertical_load_n);
+
+}  // namespace wheelwear::vehicle
