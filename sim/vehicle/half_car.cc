@@ -225,6 +225,10 @@ HalfCarModel::Wheelset HalfCarModel::WheelsetForces(int index, double y_abs, dou
     c->fx_n *= k;
     c->fy_n *= k;
     c->mz_n_m *= k;
+    // Hertz's semi-axes grow as N^(1/3) at fixed curvatures: the patch the wear model uses.
+    const double patch = std::cbrt(k);
+    c->a_m *= patch;
+    c->b_m *= patch;
   }
 
   // The wheelset's lateral force, yaw moment and spin-perturbation torque (A.50): the contacts'
