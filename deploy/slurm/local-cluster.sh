@@ -93,10 +93,13 @@ start_munge() {
   say "munged did not start"; exit 1
 }
 
+# The node serves jobs: idle, partly or fully allocated, or still completing the last job (a
+# test that starts right after another's job may find it "comp" for a moment).
 node_idle() {
-  [ "$(timeout 5 sinfo -h -N -n localhost -o %t 2>/dev/null)" = idle ] ||
-    [ "$(timeout 5 sinfo -h -N -n localhost -o %t 2>/dev/null)" = mix ] ||
-    [ "$(timeout 5 sinfo -h -N -n localhost -o %t 2>/dev/null)" = alloc ]
+  case "$(timeout 5 sinfo -h -N -n localhost -o %t 2>/dev/null)" in
+    idle | mix | alloc | comp) return 0 ;;
+    *) return 1 ;;
+  esac
 }
 
 up() {
