@@ -305,36 +305,36 @@ ParseResult ParseSimpackProfile(std::string_view text, ProfileKind kind, std::st
   if (!had_points_section) return Failed("no point section (point.begin ... point.end)");
 
   // SIMPACK's processing, in its order (formats.h).
-  if (const double d = spline["point.dist.min"]; d > 0 && !points.empty()) {
+  const auto field = [&spline](const char* key) { return spline.find(key)->second; };
+  if (const double d = field("point.dist.min"); d > 0 && !points.empty()) {
     std::vector<RawPoint> kept = {points.front()};
     for (size_t i = 1; i < points.size(); ++i) {
       if (std::abs(points[i].y - kept.back().y) > d) kept.push_back(points[i]);
     }
     points = std::move(kept);
   }
-  const double angle = spline["rotate"] / spline["units.ang.f"];
+  const double angle = field("rotate") / field("units.ang.f");
   const double c = std::cos(angle), sn = std::sin(angle);
+  const double shift_y = field("shift.y"), shift_z = field("shift.z");
   for (RawPoint& q : points) {
-    const double y = q.y + spline["shift.y"], z = q.z + spline["shift.z"];
+    const double y = q.y + shift_y, z = q.z + shift_z;
     q.y = c * y - sn * z;
     q.z = sn * y + c * z;
   }
-  if (spline["bound.y.min"] < spline["bound.y.max"]) {
-    std::erase_if(points, [&](const RawPoint& q) {
-      return q.y < spline["bound.y.min"] || q.y > spline["bound.y.max"];
-    });
+  if (const double lo = field("bound.y.min"), hi = field("bound.y.max"); lo < hi) {
+    std::erase_if(points, [&](const RawPoint& q) { return q.y < lo || q.y > hi; });
   }
-  if (spline["bound.z.min"] < spline["bound.z.max"]) {
-    for (RawPoint& q : points) q.z = std::clamp(q.z, spline["bound.z.min"], spline["bound.z.max"]);
+  if (const double lo = field("bound.z.min"), hi = field("bound.z.max"); lo < hi) {
+    for (RawPoint& q : points) q.z = std::clamp(q.z, lo, hi);
   }
-  const double to_m = 1.0 / spline["units.len.f"];
-  const double my = spline["mirror.y"] == 1 ? -1.0 : 1.0;
-  const double mz = spline["mirror.z"] == 1 ? -1.0 : 1.0;
+  const double to_m = 1.0 / field("units.len.f");
+  const double my = field("mirror.y") == 1 ? -1.0 : 1.0;
+  const double mz = field("mirror.z") == 1 ? -1.0 : 1.0;
   for (RawPoint& q : points) {
     q.y = my * q.y * to_m;
     q.z = -mz * q.z * to_m;  // SIMPACK's z points down, ours up
   }
-  if (spline["inversion"] == 1) std::reverse(points.begin(), points.end());
+  if (field("inversion") == 1) std::reverse(points.begin(), points.end());
   return Finish(points, kind, std::move(name), std::move(source));
 }
 

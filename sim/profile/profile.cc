@@ -133,14 +133,16 @@ std::optional<std::string> ParseNumber(std::string_view token, double* out) {
   const char* last = token.data() + token.size();
   if (first != last && *first == '+') ++first;
   const auto [ptr, ec] = std::from_chars(first, last, *out);
+  const char* why = ec == std::errc::result_out_of_range ? " is out of range"
+                    : ec != std::errc() || ptr != last   ? " is not a number"
+                    : !std::isfinite(*out)               ? " is not finite"
+                                                         : nullptr;
+  if (why == nullptr) return std::nullopt;
   // Appended, not "'" + std::string(token): GCC 12 at -O3 reports a bogus -Wrestrict for a
   // one-character literal prepended to a temporary string (GCC bug 105329).
-  std::string quoted(1, '\'');
-  quoted.append(token).push_back('\'');
-  if (ec == std::errc::result_out_of_range) return quoted + " is out of range";
-  if (ec != std::errc() || ptr != last) return quoted + " is not a number";
-  if (!std::isfinite(*out)) return quoted + " is not finite";
-  return std::nullopt;
+  std::string message(1, '\'');
+  message.append(token).append("'").append(why);
+  return message;
 }
 
 ParseResult CheckParsedPoints(Profile p, std::vector<int> lines) {
