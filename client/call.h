@@ -41,10 +41,18 @@ struct Call {
     return response;
   }
 
-  // INVALID_ARGUMENT, NOT_FOUND and FAILED_PRECONDITION are the user's input (exit 2); the rest
-  // is the server (exit 3).
+  // Throws CallError(address, status).
   [[noreturn]] void Fail(const grpc::Status& status) const;
 };
+
+// The one mapping of a failed call to the CLI's exit code and line (docs/cli.md): the user's
+// input (INVALID_ARGUMENT, NOT_FOUND, FAILED_PRECONDITION, ALREADY_EXISTS, OUT_OF_RANGE) exits 2
+// with the server's message; the rest exits 3, each code in its own words (unreachable, no
+// answer in time, refused, at a limit, or the code's name).
+CommandError CallError(const std::string& address, const grpc::Status& status);
+
+// "RESOURCE_EXHAUSTED" for grpc::StatusCode::RESOURCE_EXHAUSTED.
+const char* StatusCodeName(grpc::StatusCode code);
 
 Call Connect(const GlobalOptions& global);
 

@@ -108,6 +108,11 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& address,
   }
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(64 << 20);
+  // Reconnect soon after a daemon restarts (gRPC's default backoff grows to 120 s), so that a
+  // resumed watch or a retried call does not wait longer than the daemon took.
+  args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
+  args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
   return grpc::experimental::CreateCustomChannelWithInterceptors(address, credentials, args,
                                                                  std::move(interceptors));
 }

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include <google/protobuf/util/time_util.h>
 #include <nlohmann/json.hpp>
@@ -91,6 +92,22 @@ simulation::Case JobCase(const Call& call, const v1::Job& job) {
 
 // What `wheelwear run` would hold at the end of the job's run, read back from the daemon: the
 // time history and, for wear runs, every profile of every wheel.
+// A wheel's stored profiles, streamed in chunks (any size; GetWearHistory is one message).
+v1::WearHistory ReadWearHistory(const Call& call, const v1::GetWearHistoryRequest& request) {
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + 10 * call.timeout);
+  auto reader = call.stub->StreamWearHistory(&context, request);
+  v1::WearHistory all;
+  v1::WearHistory chunk;
+  while (reader->Read(&chunk)) {
+    all.set_job_id(chunk.job_id());
+    all.set_wheel(chunk.wheel());
+    for (auto& s : *chunk.mutable_snapshots()) *all.add_snapshots() = std::move(s);
+  }
+  if (grpc::Status s = reader->Finish(); !s.ok()) call.Fail(s);
+  return all;
+}
+
 simulation::CaseResult StoredRun(const Call& call, const v1::Job& job, const v1::Result& result) {
   simulation::CaseResult r;
   grpc::ClientContext context;
@@ -112,7 +129,7 @@ simulation::CaseResult StoredRun(const Call& call, const v1::Job& job, const v1:
     v1::GetWearHistoryRequest h;
     h.set_job_id(job.job_id());
     h.set_wheel(w.wheel());
-    const v1::WearHistory history = call.Unary(&v1::Wheelwear::Stub::GetWearHistory, h);
+    const v1::WearHistory history = ReadWearHistory(call, h);
     for (const auto& snap : history.snapshots()) {
       simulation::ProfileSnapshot s;
       s.wheel = index;
@@ -159,7 +176,11 @@ v1::JobState Watch(const GlobalOptions& global, const std::string& job_id, bool 
     if (bar_shown) std::printf("\n");
     bar_shown = false;
   };
-  for (int attempt = 0; attempt < 5; ++attempt) {
+  // A dropped stream (a restart of the daemon, a network cut) is resumed from the last seq seen,
+  // retrying with a growing pause for up to --timeout after the drop.
+  auto give_up_at = std::chrono::steady_clock::now() + call.timeout;
+  std::chrono::milliseconds pause(100);
+  for (;;) {
     grpc::ClientContext context;
     v1::WatchJobRequest request;
     request.set_job_id(job_id);
@@ -169,7 +190,7 @@ v1::JobState Watch(const GlobalOptions& global, const std::string& job_id, bool 
     v1::JobEvent e;
     while (reader->Read(&e)) {
       after = e.seq();
-      attempt = 0;
+      pause = std::chrono::milliseconds(100);
       if (json) {
         nlohmann::json j = {{"seq", e.seq()}};
         if (e.has_progress()) {
@@ -237,8 +258,17 @@ v1::JobState Watch(const GlobalOptions& global, const std::string& job_id, bool 
     end_bar();
     if (status.ok()) return final_state;
     if (status.error_code() != grpc::StatusCode::UNAVAILABLE) call.Fail(status);
+    const auto now = std::chrono::steady_clock::now();
+    if (pause == std::chrono::milliseconds(100)) give_up_at = now + call.timeout;  // a new drop
+    if (now >= give_up_at) {
+      throw CommandError{kExitUnreachable, "server " + call.address +
+                                               " went away while watching and did not come back "
+                                               "within --timeout: " +
+                                               status.error_message()};
+    }
+    std::this_thread::sleep_for(std::min<std::chrono::nanoseconds>(pause, give_up_at - now));
+    pause = std::min(pause * 2, std::chrono::milliseconds(2000));
   }
-  throw CommandError{kExitUnreachable, "server " + call.address + " went away while watching"};
 }
 
 struct SubmitOptions {
@@ -428,7 +458,7 @@ void RegisterJobCommands(CLI::App& app, const GlobalOptions& global) {
     v1::Wheel wheel = v1::WHEEL_UNSPECIFIED;
     v1::Wheel_Parse("WHEEL_" + yo->wheel, &wheel);
     request.set_wheel(wheel);
-    const v1::WearHistory h = Connect(global).Unary(&v1::Wheelwear::Stub::GetWearHistory, request);
+    const v1::WearHistory h = ReadWearHistory(Connect(global), request);
     if (yo->format == "json") {
       nlohmann::json all = nlohmann::json::array();
       for (const auto& x : h.snapshots()) {

@@ -19,8 +19,7 @@ std::chrono::milliseconds Timeout(const GlobalOptions& global) {
 }
 
 [[noreturn]] void Unreachable(const std::string& address, const grpc::Status& status) {
-  throw CommandError{kExitUnreachable,
-                     "server " + address + " unreachable or refused: " + status.error_message()};
+  throw CallError(address, status);
 }
 
 }  // namespace

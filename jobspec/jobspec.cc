@@ -13,6 +13,7 @@ namespace {
 
 std::string Got(const std::string& field, const std::string& reason, double value) {
   std::ostringstream out;
+  out.precision(6);  // a 300-digit input is shown as 1e+300, not digit by digit
   out << field << ": " << reason << " (got " << value << ")";
   return out.str();
 }
@@ -95,6 +96,10 @@ std::optional<std::string> ParseCaseJson(const std::string& json, wheelwear::v1:
 std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const ProfileLookup& lookup,
                                   simulation::Case* out) {
   simulation::Case c;
+  // Protobuf keeps numbers outside an enum (JSON "load": 7 parses); refuse them by name.
+  if (!wheelwear::v1::VehicleLoad_IsValid(spec.load())) {
+    return Got("load", "is not a known load (EMPTY or FULL)", spec.load());
+  }
   const bool full = spec.load() == wheelwear::v1::VEHICLE_LOAD_FULL;
   c.vehicle.parameters = full ? vehicle::LoadedHopperCar() : vehicle::EmptyHopperCar();
 
@@ -128,10 +133,14 @@ std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const Prof
   c.dynamics.simulated_time_s = t_end;
   c.dynamics.history_interval_s = hist;
 
-  const int nx = static_cast<int>(std::min<uint32_t>(spec.fastsim_grid_nx(), 1000));
-  const int ny = static_cast<int>(std::min<uint32_t>(spec.fastsim_grid_ny(), 1000));
-  if (nx > 100) return Got("fastsim_grid_nx", "must be at most 100", nx);
-  if (ny > 100) return Got("fastsim_grid_ny", "must be at most 100", ny);
+  if (spec.fastsim_grid_nx() > 100) {
+    return Got("fastsim_grid_nx", "must be at most 100", spec.fastsim_grid_nx());
+  }
+  if (spec.fastsim_grid_ny() > 100) {
+    return Got("fastsim_grid_ny", "must be at most 100", spec.fastsim_grid_ny());
+  }
+  const int nx = static_cast<int>(spec.fastsim_grid_nx());
+  const int ny = static_cast<int>(spec.fastsim_grid_ny());
   c.vehicle.fastsim_nx = nx > 0 ? nx : 10;
   c.vehicle.fastsim_ny = ny > 0 ? ny : 10;
 
@@ -158,11 +167,13 @@ std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const Prof
   c.alignment.seed = tr.seed();
   c.alignment.min_wavelength_m = Or(tr.min_wavelength_m(), 2.0);
   c.alignment.max_wavelength_m = Or(tr.max_wavelength_m(), 100.0);
-  if (!(c.alignment.min_wavelength_m >= 0.5) ||
-      !(c.alignment.max_wavelength_m > c.alignment.min_wavelength_m) ||
-      c.alignment.max_wavelength_m > 10000) {
-    return Got("track.min_wavelength_m", "wavelengths must satisfy 0.5 m <= min < max <= 10 km",
-               c.alignment.min_wavelength_m);
+  if (!(c.alignment.min_wavelength_m >= 0.5 && c.alignment.min_wavelength_m < 10000)) {
+    return Got("track.min_wavelength_m", "must be in [0.5 m, 10 km)", c.alignment.min_wavelength_m);
+  }
+  if (!(c.alignment.max_wavelength_m > c.alignment.min_wavelength_m &&
+        c.alignment.max_wavelength_m <= 10000)) {
+    return Got("track.max_wavelength_m", "must be above track.min_wavelength_m and at most 10 km",
+               c.alignment.max_wavelength_m);
   }
 
   if (auto e = ToTrackSetup(spec.track_geometry(), &c.track)) return e;

@@ -1,5 +1,6 @@
 #include "server/auth.h"
 
+#include <cctype>
 #include <cstdio>
 #include <fstream>
 #include <random>
@@ -10,9 +11,17 @@ std::string BearerToken(const grpc::ServerContext& context) {
   const auto& md = context.client_metadata();
   const auto it = md.find("authorization");
   if (it == md.end()) return "";
-  const std::string value(it->second.data(), it->second.size());
-  constexpr std::string_view kPrefix = "Bearer ";
-  return value.rfind(kPrefix, 0) == 0 ? value.substr(kPrefix.size()) : "";
+  const std::string_view value(it->second.data(), it->second.size());
+  // The scheme's name is case-insensitive (RFC 7235 section 2.1, as RFC 6750 uses it), and one
+  // or more spaces follow it.
+  constexpr std::string_view kScheme = "bearer";
+  if (value.size() <= kScheme.size()) return "";
+  for (size_t i = 0; i < kScheme.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(value[i])) != kScheme[i]) return "";
+  }
+  const size_t start = value.find_first_not_of(' ', kScheme.size());
+  if (start == kScheme.size() || start == std::string_view::npos) return "";
+  return std::string(value.substr(start));
 }
 
 bool SameToken(const std::string& a, const std::string& b) {
@@ -50,6 +59,23 @@ bool LoadTokenFile(const std::string& path, std::vector<std::string>* tokens, st
     return false;
   }
   return true;
+}
+
+bool ReadableByOthers(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto mode = std::filesystem::status(path, ec).permissions();
+  if (ec) return false;
+  using std::filesystem::perms;
+  return (mode & (perms::group_read | perms::others_read)) != perms::none;
+}
+
+bool IsLoopbackListenAddress(const std::string& address) {
+  if (address.rfind("unix:", 0) == 0 || address.rfind("unix-abstract:", 0) == 0) return true;
+  std::string host = address.substr(0, address.rfind(':'));
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') {
+    host = host.substr(1, host.size() - 2);
+  }
+  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
 }
 
 bool ReadPemFile(const std::string& flag, const std::filesystem::path& path, std::string* out,

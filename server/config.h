@@ -32,6 +32,8 @@ struct DaemonConfig {
   std::filesystem::path tls_client_ca;
   // Bearer tokens, one per line: every API call must carry one. Empty: no tokens.
   std::filesystem::path auth_token_file;
+  // Serve beyond loopback with neither tokens nor TLS (refused otherwise).
+  bool allow_insecure = false;
   SlurmOptions slurm;          // for executor "slurm"
   int slurm_max_attempts = 1;  // runs of a job whose worker died, at most
 };

@@ -11,6 +11,7 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
 
+#include "base/file_lock.h"
 #include "server/auth.h"
 #include "server/job_manager.h"
 #include "server/service.h"
@@ -22,6 +23,22 @@ Daemon::Daemon() = default;
 Daemon::~Daemon() { Shutdown(); }
 
 bool Daemon::Start(const DaemonConfig& config, std::string* error) {
+  // One daemon per data dir: a second one would resume the jobs the first is running and write
+  // their events twice. Taken before the database is opened, and held until the daemon ends.
+  std::error_code mkdir_error;
+  std::filesystem::create_directories(config.data_dir, mkdir_error);
+  if (mkdir_error) {
+    *error = "--data-dir: cannot create data directory " + config.data_dir.string() + ": " +
+             mkdir_error.message();
+    return false;
+  }
+  std::string lock_error;
+  data_dir_lock_ = base::FileLock::TryAcquire(config.data_dir / kLockFileName, &lock_error);
+  if (data_dir_lock_ == nullptr) {
+    *error = "--data-dir " + config.data_dir.string() + ": in use by another wheelweard (" +
+             lock_error + ")";
+    return false;
+  }
   const auto db_path = config.data_dir / storage::Database::kFileName;
   if (storage::Status s = storage::Database::Open(db_path, &database_); !s.ok()) {
     *error = s.message();
@@ -63,8 +80,25 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
       !LoadTokenFile(config.auth_token_file.string(), &tokens, error)) {
     return false;
   }
+  const bool use_tls = !config.tls_cert.empty() || !config.tls_key.empty();
+  if (!IsLoopbackListenAddress(config.listen_address) && tokens.empty() && !use_tls &&
+      !config.allow_insecure) {
+    *error = "--listen " + config.listen_address +
+             ": beyond loopback the whole API would be open to anyone who reaches it; protect it "
+             "with --auth-token-file and --tls-cert/--tls-key, or give --allow-insecure";
+    return false;
+  }
+  if (!config.auth_token_file.empty() && ReadableByOthers(config.auth_token_file)) {
+    spdlog::warn("--auth-token-file {}: readable by other users (chmod 600 it)",
+                 config.auth_token_file.string());
+  }
+  if (!IsLoopbackListenAddress(config.listen_address) && !use_tls) {
+    spdlog::warn(
+        "--listen {}: plaintext beyond loopback{}", config.listen_address,
+        tokens.empty() ? " and no tokens (--allow-insecure)" : ": tokens can be read on the wire");
+  }
   std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
-  if (!config.tls_cert.empty() || !config.tls_key.empty()) {
+  if (use_tls) {
     std::string cert, key, client_ca;
     if (!ReadPemFile("--tls-cert", config.tls_cert, &cert, error) ||
         !ReadPemFile("--tls-key", config.tls_key, &key, error)) {
@@ -134,6 +168,7 @@ void Daemon::Shutdown() {
   jobs_.reset();
   reader_.reset();
   database_.reset();
+  data_dir_lock_.reset();  // last: the database is closed
 }
 
 }  // namespace wheelwear::server

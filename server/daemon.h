@@ -15,6 +15,9 @@ class HealthCheckServiceInterface;
 namespace wheelwear::storage {
 class Database;
 }
+namespace wheelwear::base {
+class FileLock;
+}
 
 namespace wheelwear::server {
 
@@ -28,7 +31,11 @@ class Daemon {
   Daemon(const Daemon&) = delete;
   Daemon& operator=(const Daemon&) = delete;
 
-  // Opens the database and starts serving. On failure returns false with one readable line.
+  // The lock file in the data dir that keeps a second daemon from using it.
+  static constexpr const char* kLockFileName = "wheelweard.lock";
+
+  // Takes the data dir's lock, opens the database and starts serving. On failure returns false with
+  // one readable line.
   bool Start(const DaemonConfig& config, std::string* error);
   int port() const { return port_; }
   // Marks health NOT_SERVING, stops accepting calls and waits for running ones (up to the
@@ -36,6 +43,7 @@ class Daemon {
   void Shutdown();
 
  private:
+  std::unique_ptr<base::FileLock> data_dir_lock_;
   std::unique_ptr<storage::Database> database_;
   std::unique_ptr<storage::Database> reader_;  // for the read-only calls
   std::unique_ptr<JobManager> jobs_;

@@ -1,9 +1,11 @@
 #include "server/job_manager.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
 #include <google/protobuf/util/json_util.h>
+#include <google/protobuf/util/message_differencer.h>
 #include <google/protobuf/util/time_util.h>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -58,6 +60,15 @@ nlohmann::json Number(double x) {
   return x;
 }
 
+// A count for a message: whole up to 1e15, else in three significant digits (never the
+// int64 overflow of a cast).
+std::string CountText(double n) {
+  if (n < 1e15) return std::to_string(static_cast<long long>(n));
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", n);
+  return text;
+}
+
 // The values one sweep parameter takes, as JSON; empty on success, else the reason.
 std::optional<std::string> ParameterValues(const v1::SweepParameter& p, size_t limit,
                                            std::vector<nlohmann::json>* out) {
@@ -81,8 +92,7 @@ std::optional<std::string> ParameterValues(const v1::SweepParameter& p, size_t l
   if (!(r.stop() >= r.start())) return "range.stop: must not be below range.start";
   const double n = std::floor((r.stop() - r.start()) / r.step() + 1e-9) + 1;
   if (n > static_cast<double>(limit)) {
-    return "range: " + std::to_string(static_cast<long long>(n)) +
-           " values, more than the limit of " + std::to_string(limit);
+    return "range: " + CountText(n) + " values, more than the limit of " + std::to_string(limit);
   }
   for (int i = 0; i < static_cast<int>(n); ++i) {
     // To 12 significant digits: 0.1 + 2 x 0.1 is 0.3 here, not 0.30000000000000004.
@@ -115,6 +125,54 @@ std::string LabelText(const nlohmann::json& v) {
 }
 
 std::string NewJobId() { return NewId("j"); }
+
+// Labels are for finding jobs, not for carrying data: bounded so that one job cannot make every
+// listing too large to send.
+constexpr int kMaxLabels = 64;
+constexpr size_t kMaxLabelKeyBytes = 128;
+constexpr size_t kMaxLabelValueBytes = 1024;
+
+bool HasControlCharacter(const std::string& text) {
+  return std::any_of(text.begin(), text.end(),
+                     [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+}
+
+grpc::Status CheckLabels(const google::protobuf::Map<std::string, std::string>& labels, int added) {
+  if (labels.size() + static_cast<size_t>(added) > static_cast<size_t>(kMaxLabels)) {
+    return {grpc::StatusCode::INVALID_ARGUMENT,
+            "labels: " + std::to_string(labels.size() + static_cast<size_t>(added)) +
+                " labels, more than " + std::to_string(kMaxLabels)};
+  }
+  for (const auto& [key, value] : labels) {
+    if (key.empty() || key.size() > kMaxLabelKeyBytes || HasControlCharacter(key)) {
+      return {grpc::StatusCode::INVALID_ARGUMENT,
+              "labels: a key must be 1 to " + std::to_string(kMaxLabelKeyBytes) +
+                  " bytes without control characters (got one of " + std::to_string(key.size()) +
+                  " bytes)"};
+    }
+    if (value.size() > kMaxLabelValueBytes || HasControlCharacter(value)) {
+      return {grpc::StatusCode::INVALID_ARGUMENT, "labels[" + key + "]: a value must be at most " +
+                                                      std::to_string(kMaxLabelValueBytes) +
+                                                      " bytes without control characters (got " +
+                                                      std::to_string(value.size()) + " bytes)"};
+    }
+  }
+  return grpc::Status::OK;
+}
+
+constexpr size_t kMaxProfileNameBytes = 128;
+
+// A job as listings show it: its spec's inline profiles without their points (GetJob has
+// them), as ListProfiles shows profiles.
+void WithoutInlinePoints(v1::Job* job) {
+  for (v1::ProfileRef* ref : {job->mutable_spec()->mutable_wheel_profile(),
+                              job->mutable_spec()->mutable_rail_profile()}) {
+    if (ref->has_inline_()) {
+      ref->mutable_inline_()->clear_y_m();
+      ref->mutable_inline_()->clear_z_m();
+    }
+  }
+}
 
 // A snapshot event without its points (the event itself when it is no snapshot).
 std::shared_ptr<const v1::JobEvent> Light(const std::shared_ptr<const v1::JobEvent>& whole) {
@@ -250,6 +308,7 @@ grpc::Status JobManager::CheckLimits(const v1::JobSpec& spec, const std::string&
 
 grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* job) {
   if (grpc::Status s = CheckLimits(request.spec(), "spec."); !s.ok()) return s;
+  if (grpc::Status s = CheckLabels(request.labels(), 0); !s.ok()) return s;
   // Validate the whole spec before accepting it; profiles by name may be built-in or stored.
   simulation::Case c;
   if (auto error = jobspec::ToCase(request.spec(), Profiles(), &c)) {
@@ -268,7 +327,21 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* jo
   *j.mutable_labels() = request.labels();
   storage::JobStore jobs(db_);
   const storage::Status s = jobs.Create(j, NowMs(), job);
-  if (s.code() == storage::Status::Code::kAlreadyExists) return grpc::Status::OK;  // idempotent
+  if (s.code() == storage::Status::Code::kAlreadyExists) {
+    // A retry of the same submission gets the job it made; another submission under the same
+    // request id is refused rather than answered with a job that is not what it asked for.
+    const std::map<std::string, std::string> asked(j.labels().begin(), j.labels().end());
+    const std::map<std::string, std::string> made(job->labels().begin(), job->labels().end());
+    if (google::protobuf::util::MessageDifferencer::Equals(job->spec(), j.spec()) &&
+        asked == made) {
+      return grpc::Status::OK;
+    }
+    const std::string made_id = job->job_id();
+    job->Clear();
+    return {grpc::StatusCode::ALREADY_EXISTS,
+            "client_request_id: \"" + request.client_request_id() + "\" already made job " +
+                made_id + " with another spec or labels; use a new id for a new job"};
+  }
   if (!s.ok()) return ToGrpc(s);
   if (storage::Status g = jobs.Get(j.job_id(), job); !g.ok()) return ToGrpc(g);
   last_seq_[j.job_id()] = 0;
@@ -568,12 +641,29 @@ grpc::Status JobManager::List(const v1::ListJobsRequest& request, v1::ListJobsRe
   f.after_job_id = request.page_token();
   std::vector<v1::Job> jobs;
   const Reading reading(this);
+  if (!f.after_job_id.empty()) {
+    v1::Job at;
+    if (!storage::JobStore(reading.db()).Get(f.after_job_id, &at).ok()) {
+      return {grpc::StatusCode::INVALID_ARGUMENT,
+              "page_token: not one a listing gave (no job " + f.after_job_id.substr(0, 64) + ")"};
+    }
+  }
   if (storage::Status s = storage::JobStore(reading.db()).List(f, &jobs); !s.ok()) return ToGrpc(s);
-  for (int i = 0; i < static_cast<int>(jobs.size()) && i < size; ++i) {
-    *response->add_jobs() = jobs[static_cast<size_t>(i)];
+  // A page ends at `size` jobs or at half a message, whichever comes first.
+  const size_t max_bytes = options_.max_message_bytes / 2;
+  size_t bytes = 0;
+  for (size_t i = 0; i < jobs.size() && static_cast<int>(i) < size; ++i) {
+    WithoutInlinePoints(&jobs[i]);
+    const size_t job_bytes = jobs[i].ByteSizeLong();
+    if (i > 0 && bytes + job_bytes > max_bytes) {
+      response->set_next_page_token(jobs[i - 1].job_id());
+      return grpc::Status::OK;
+    }
+    bytes += job_bytes;
+    *response->add_jobs() = std::move(jobs[i]);
   }
   if (static_cast<int>(jobs.size()) > size) {
-    response->set_next_page_token(jobs[static_cast<size_t>(size - 1)].job_id());
+    response->set_next_page_token(response->jobs(size - 1).job_id());
   }
   return grpc::Status::OK;
 }
@@ -625,8 +715,9 @@ grpc::Status JobManager::Result(const std::string& job_id, v1::Result* result) {
 
 grpc::Status JobManager::History(const v1::GetWearHistoryRequest& request,
                                  v1::WearHistory* history) {
-  if (request.wheel() == v1::WHEEL_UNSPECIFIED) {
-    return {grpc::StatusCode::INVALID_ARGUMENT, "wheel: must be LF, RF, LR or RR"};
+  if (request.wheel() < v1::WHEEL_LF || request.wheel() > v1::WHEEL_RR) {
+    return {grpc::StatusCode::INVALID_ARGUMENT,
+            "wheel: must be LF, RF, LR or RR (got " + std::to_string(request.wheel()) + ")"};
   }
   const Reading reading(this);
   storage::Database* const db = reading.db();
@@ -748,8 +839,15 @@ grpc::Status JobManager::UploadProfile(const v1::UploadProfileRequest& request,
                                        v1::Profile* stored) {
   const v1::Profile& in = request.profile();
   if (in.name().empty()) return {grpc::StatusCode::INVALID_ARGUMENT, "profile.name: is empty"};
-  if (in.kind() == v1::PROFILE_KIND_UNSPECIFIED) {
-    return {grpc::StatusCode::INVALID_ARGUMENT, "profile.kind: must be WHEEL or RAIL"};
+  if (in.name().size() > kMaxProfileNameBytes || HasControlCharacter(in.name())) {
+    return {grpc::StatusCode::INVALID_ARGUMENT,
+            "profile.name: must be at most " + std::to_string(kMaxProfileNameBytes) +
+                " bytes without control characters such as a newline (got " +
+                std::to_string(in.name().size()) + " bytes)"};
+  }
+  if (in.kind() != v1::PROFILE_KIND_WHEEL && in.kind() != v1::PROFILE_KIND_RAIL) {
+    return {grpc::StatusCode::INVALID_ARGUMENT,
+            "profile.kind: must be WHEEL or RAIL (got " + std::to_string(in.kind()) + ")"};
   }
   if (in.y_m_size() != in.z_m_size()) {
     return {grpc::StatusCode::INVALID_ARGUMENT, "profile.z_m: " + std::to_string(in.z_m_size()) +
@@ -832,6 +930,10 @@ grpc::Status JobManager::SubmitSweep(const v1::SubmitSweepRequest& request, v1::
   const size_t limit = request.max_jobs() > 0
                            ? std::min<size_t>(request.max_jobs(), options_.max_sweep_jobs)
                            : options_.max_sweep_jobs;
+  // Each job carries the sweep's labels, its id and one label per parameter.
+  if (grpc::Status s = CheckLabels(request.labels(), 1 + request.parameters_size()); !s.ok()) {
+    return s;
+  }
   // Every combination, the first parameter varying slowest.
   std::vector<std::vector<nlohmann::json>> values;
   std::set<std::string> paths;
@@ -851,9 +953,9 @@ grpc::Status JobManager::SubmitSweep(const v1::SubmitSweepRequest& request, v1::
     combinations *= static_cast<double>(values.back().size());
   }
   if (combinations > static_cast<double>(limit)) {
-    return {grpc::StatusCode::INVALID_ARGUMENT,
-            "parameters: " + std::to_string(static_cast<long long>(combinations)) +
-                " combinations, more than the limit of " + std::to_string(limit)};
+    return {grpc::StatusCode::INVALID_ARGUMENT, "parameters: " + CountText(combinations) +
+                                                    " combinations, more than the limit of " +
+                                                    std::to_string(limit)};
   }
   std::string base_text;
   google::protobuf::util::JsonPrintOptions print;

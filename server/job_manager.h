@@ -111,6 +111,9 @@ class JobManager {
 
   grpc::Status Status(v1::ServerStatus* status);
 
+  // The size of one gRPC message at most (the server's limit, reported in words by the calls).
+  size_t max_message_bytes() const { return options_.max_message_bytes; }
+
  private:
   bool UsesSlurm() const { return options_.executor == "slurm"; }
   void Work();

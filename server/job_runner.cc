@@ -188,12 +188,14 @@ JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& run_sink,
   out.cancelled = stopped_by_sink || r.reason == "cancelled";
   // The decimated time history, in chunks small enough for one message each.
   const size_t columns = r.history.columns.size();
+  const size_t rows_per_chunk =
+      std::max<size_t>(1, kHistoryChunkValues / std::max<size_t>(1, columns));
   for (size_t row = 0; !out.cancelled && columns > 0 && row < r.history.rows();
-       row += kHistoryChunkRows) {
+       row += rows_per_chunk) {
     v1::JobEvent e;
     auto* chunk = e.mutable_history();
     for (const auto& name : r.history.columns) chunk->add_columns(name);
-    const size_t end = std::min(r.history.rows(), row + kHistoryChunkRows);
+    const size_t end = std::min(r.history.rows(), row + rows_per_chunk);
     for (size_t i = row * columns; i < end * columns; ++i) chunk->add_values(r.history.values[i]);
     sink(std::move(e));
   }

@@ -13,8 +13,9 @@
 
 namespace wheelwear::server {
 
-// Rows of the time history per history event (500 rows of 40 columns: 160 kB).
-inline constexpr size_t kHistoryChunkRows = 500;
+// The values of the time history per history event at most: 32 KiB, within the smallest message
+// limit a daemon may be given (--max-message-bytes 64 KiB) with the column names beside them.
+inline constexpr size_t kHistoryChunkValues = 4096;
 
 // Receives progress, snapshot and history events as the run makes them, each with its run_index;
 // returning false stops the run at its next progress report (it then ends as cancelled).

@@ -104,6 +104,9 @@ int main(int argc, char** argv) {
                  "bearer tokens, one per line: every call must carry one (UNAUTHENTICATED "
                  "otherwise); health stays open")
       ->check(CLI::ExistingFile);
+  app.add_flag("--allow-insecure", config.allow_insecure,
+               "listen beyond loopback with neither --auth-token-file nor TLS: anyone who reaches "
+               "the port can submit, read and delete jobs");
   app.add_option("--slurm-worker-tls-ca", config.slurm.worker_tls_ca,
                  "the CA the workers trust when the daemon talks TLS; default: --tls-cert");
 

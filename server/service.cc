@@ -1,5 +1,7 @@
 #include "server/service.h"
 
+#include <algorithm>
+
 #include <google/protobuf/util/time_util.h>
 
 #include "server/auth.h"
@@ -132,7 +134,52 @@ grpc::Status WheelwearService::GetWearHistory(grpc::ServerContext* context,
                                               v1::WearHistory* response) {
   if (grpc::Status a = Authorize(*context); !a.ok()) return a;
   if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
-  return jobs_->History(*request, response);
+  if (grpc::Status s = jobs_->History(*request, response); !s.ok()) return s;
+  // Said here, in words, rather than by gRPC's "larger than max" after the work is done.
+  if (const size_t bytes = response->ByteSizeLong(); bytes > jobs_->max_message_bytes()) {
+    response->Clear();
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+            "the wear history is " + std::to_string(bytes) +
+                " bytes, more than one message may carry (--max-message-bytes " +
+                std::to_string(jobs_->max_message_bytes()) +
+                "); read it with StreamWearHistory, as the CLI does"};
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status WheelwearService::StreamWearHistory(grpc::ServerContext* context,
+                                                 const v1::GetWearHistoryRequest* request,
+                                                 grpc::ServerWriter<v1::WearHistory>* writer) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
+  if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
+  v1::WearHistory all;
+  if (grpc::Status s = jobs_->History(*request, &all); !s.ok()) return s;
+  // Within any limit the daemon may be given (at least 64 KiB), with room for the framing.
+  const size_t chunk_bytes = std::min<size_t>(1 << 20, jobs_->max_message_bytes() / 2);
+  v1::WearHistory chunk;
+  size_t bytes = 0;
+  const auto flush = [&] {
+    chunk.set_job_id(all.job_id());
+    chunk.set_wheel(all.wheel());
+    const bool written = writer->Write(chunk);
+    chunk.Clear();
+    bytes = 0;
+    return written;
+  };
+  for (auto& snapshot : *all.mutable_snapshots()) {
+    const size_t size = snapshot.ByteSizeLong();
+    if (bytes > 0 && bytes + size > chunk_bytes && !flush()) {
+      return {grpc::StatusCode::CANCELLED, "the reader went away"};
+    }
+    bytes += size;
+    *chunk.add_snapshots() = std::move(snapshot);
+  }
+  // The last chunk, and one (empty) for a history without snapshots: the reader always learns
+  // the job and wheel.
+  if ((chunk.snapshots_size() > 0 || all.snapshots_size() == 0) && !flush()) {
+    return {grpc::StatusCode::CANCELLED, "the reader went away"};
+  }
+  return grpc::Status::OK;
 }
 
 grpc::Status WheelwearService::GetTimeHistory(grpc::ServerContext* context,

@@ -50,6 +50,9 @@ class WheelwearService final : public wheelwear::v1::Wheelwear::Service {
   grpc::Status GetWearHistory(grpc::ServerContext* context,
                               const v1::GetWearHistoryRequest* request,
                               v1::WearHistory* response) override;
+  grpc::Status StreamWearHistory(grpc::ServerContext* context,
+                                 const v1::GetWearHistoryRequest* request,
+                                 grpc::ServerWriter<v1::WearHistory>* writer) override;
   grpc::Status GetTimeHistory(grpc::ServerContext* context,
                               const v1::GetTimeHistoryRequest* request,
                               grpc::ServerWriter<v1::HistoryChunk>* writer) override;

@@ -1,5 +1,6 @@
 // The real wheelweard on a free loopback port with a temporary data dir, checked through the real
 // wheelwear CLI and through a gRPC client of our own.
+#include <algorithm>
 #include <fstream>
 
 #include <gmock/gmock.h>
@@ -36,6 +37,24 @@ class DaemonTest : public ::testing::Test {
   TempDir dir_;
   std::unique_ptr<DaemonProcess> daemon_;
 };
+
+// One daemon per data dir: a second one on the same folder stops at start with one line naming
+// the first's pid, and the first goes on serving; once the first has stopped, the folder is
+// free again (the kernel releases the lock however a daemon ends: here by SIGKILL).
+TEST_F(DaemonTest, ASecondDaemonOnTheSameDataDirIsRefused) {
+  const auto second = RunCommand({WHEELWEARD_BINARY, "--listen", "127.0.0.1:0", "--data-dir",
+                                  (dir_.path() / "data").string()});
+  EXPECT_EQ(second.exit_code, 1);
+  EXPECT_THAT(second.err, HasSubstr("in use by another wheelweard"));
+  EXPECT_THAT(second.err, HasSubstr("(pid " + std::to_string(daemon_->pid()) + ")"));
+  EXPECT_EQ(std::count(second.err.begin(), second.err.end(), '\n'), 1) << second.err;
+  const auto health = Cli({"--server", daemon_->address(), "health"});
+  EXPECT_EQ(health.out, "SERVING\n") << health.err;
+
+  daemon_->Stop(SIGKILL);
+  DaemonProcess next(WHEELWEARD_BINARY, dir_.path() / "data");
+  EXPECT_TRUE(next.started()) << Slurp(next.log_path());
+}
 
 TEST_F(DaemonTest, HealthIsServingThroughTheCli) {
   const auto r = Cli({"--server", daemon_->address(), "health"});

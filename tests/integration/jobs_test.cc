@@ -1,7 +1,10 @@
 // Jobs on the real wheelweard (loopback, a real SQLite file): submitted, watched, cancelled and
 // read back through the real CLI and through gRPC, across a restart of the daemon.
+#include <algorithm>
 #include <fstream>
+#include <future>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include <gmock/gmock.h>
@@ -11,6 +14,7 @@
 #include <sqlite3.h>
 
 #include "jobspec/jobspec.h"
+#include "sim/profile/builtin.h"
 #include "tests/integration/process.h"
 #include "wheelwear/v1/service.grpc.pb.h"
 
@@ -402,10 +406,157 @@ TEST_F(JobsTest, SubmissionIsIdempotentByRequestId) {
     ASSERT_TRUE(stub_->SubmitJob(&context, request, &second).ok());
   }
   EXPECT_EQ(first.job_id(), second.job_id());
+  {
+    grpc::ClientContext context;
+    v1::ListJobsResponse listed;
+    ASSERT_TRUE(stub_->ListJobs(&context, {}, &listed).ok());
+    EXPECT_EQ(listed.jobs_size(), 1);
+  }
+  // The same id with another spec is another submission: refused, naming the id and the job.
+  request.mutable_spec()->set_speed_m_per_s(request.spec().speed_m_per_s() + 1);
   grpc::ClientContext context;
+  v1::Job third;
+  const grpc::Status s = stub_->SubmitJob(&context, request, &third);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::ALREADY_EXISTS);
+  EXPECT_THAT(s.error_message(),
+              HasSubstr("client_request_id: \"retry-me\" already made job " + first.job_id()));
+}
+
+// Input that used to slip through or be reported wrongly (issue 22, item 8), each refused with
+// the field and the value that was wrong.
+TEST_F(JobsTest, RefusesOutOfRangeEnumsHostileSizesAndNamesTheRightValue) {
+  const auto refused = [&](const v1::SubmitJobRequest& request) {
+    grpc::ClientContext context;
+    v1::Job job;
+    return stub_->SubmitJob(&context, request, &job);
+  };
+  v1::SubmitJobRequest request;
+  *request.mutable_spec() = QuickstartSpec();
+
+  v1::SubmitJobRequest load = request;
+  load.mutable_spec()->set_load(static_cast<v1::VehicleLoad>(7));
+  EXPECT_THAT(refused(load).error_message(), HasSubstr("spec.load: is not a known load"));
+  v1::SubmitJobRequest grid = request;
+  grid.mutable_spec()->set_fastsim_grid_nx(100000);
+  EXPECT_THAT(refused(grid).error_message(),
+              HasSubstr("spec.fastsim_grid_nx: must be at most 100 (got 100000)"));
+  v1::SubmitJobRequest wavelength = request;
+  wavelength.mutable_spec()->mutable_track()->set_max_wavelength_m(1e12);
+  EXPECT_THAT(refused(wavelength).error_message(),
+              HasSubstr("spec.track.max_wavelength_m: must be above"));
+  EXPECT_THAT(refused(wavelength).error_message(), HasSubstr("(got 1e+12)"));
+  v1::SubmitJobRequest huge = request;
+  huge.mutable_spec()->set_speed_m_per_s(1e300);
+  EXPECT_THAT(refused(huge).error_message(), HasSubstr("(got 1e+300)"));
+
+  v1::SubmitJobRequest labels = request;
+  (*labels.mutable_labels())["note"] = std::string(2000, 'x');
+  EXPECT_THAT(refused(labels).error_message(), HasSubstr("labels[note]: a value must be at most"));
+  v1::SubmitJobRequest many = request;
+  for (int i = 0; i < 65; ++i) (*many.mutable_labels())["k" + std::to_string(i)] = "v";
+  EXPECT_THAT(refused(many).error_message(), HasSubstr("labels: 65 labels, more than 64"));
+
+  v1::UploadProfileRequest upload;
+  *upload.mutable_profile() = request.spec().wheel_profile().has_inline_()
+                                  ? request.spec().wheel_profile().inline_()
+                                  : v1::Profile();
+  upload.mutable_profile()->set_kind(v1::PROFILE_KIND_WHEEL);
+  for (int i = 0; i < 40; ++i) {
+    upload.mutable_profile()->add_y_m(-0.06 + 0.003 * i);
+    upload.mutable_profile()->add_z_m(0.0);
+  }
+  upload.mutable_profile()->set_name("two\nlines");
+  grpc::ClientContext upload_context;
+  v1::Profile stored;
+  const grpc::Status named = stub_->UploadProfile(&upload_context, upload, &stored);
+  EXPECT_EQ(named.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(named.error_message(), HasSubstr("profile.name: must be at most 128 bytes"));
+
+  grpc::ClientContext page_context;
+  v1::ListJobsRequest page;
+  page.set_page_token("garbage");
   v1::ListJobsResponse listed;
-  ASSERT_TRUE(stub_->ListJobs(&context, {}, &listed).ok());
-  EXPECT_EQ(listed.jobs_size(), 1);
+  const grpc::Status token = stub_->ListJobs(&page_context, page, &listed);
+  EXPECT_EQ(token.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(token.error_message(), HasSubstr("page_token: not one a listing gave"));
+
+  const auto sweep_file = dir_.path() / "sweep.json";
+  std::ofstream(sweep_file)
+      << nlohmann::json{{"base", nlohmann::json::parse(Slurp(kQuickstart))},
+                        {"parameters",
+                         {{{"path", "speed_m_per_s"},
+                           {"range", {{"start", 1}, {"stop", 1e300}, {"step", 1e-300}}}}}}}
+             .dump();
+  const auto sweep = Cli({"sweep", sweep_file.string()});
+  EXPECT_EQ(sweep.exit_code, 2);
+  EXPECT_THAT(sweep.err, HasSubstr("range: inf values")) << sweep.err;
+}
+
+// Listings leave out inline profile points (GetJob has them) and end a page before it grows
+// past half a message, so that large jobs never make `wheelwear jobs` fail.
+TEST_F(JobsTest, ListingsStaySmallWithLargeInlineProfiles) {
+  ASSERT_EQ(daemon_->Stop(SIGTERM, std::chrono::seconds(10)), 0);
+  Start({"--max-message-bytes", "65536", "--workers", "1"});
+  v1::JobSpec spec = QuickstartSpec();
+  spec.set_dynamics_only(true);
+  spec.set_simulated_time_s(0.5);
+  // The built-in AAR wheel resampled to 1500 points: 24 kB inline.
+  const auto aar = profile::BuiltinProfile("aar-1in20");
+  ASSERT_TRUE(aar.has_value());
+  v1::Profile* wheel = spec.mutable_wheel_profile()->mutable_inline_();
+  wheel->set_name("fine-wheel");
+  wheel->set_kind(v1::PROFILE_KIND_WHEEL);
+  for (int i = 0; i < 1500; ++i) {
+    const double y = aar->y_m.front() + (aar->y_m.back() - aar->y_m.front()) * i / 1499.0;
+    const size_t k = static_cast<size_t>(std::min<std::ptrdiff_t>(
+        std::upper_bound(aar->y_m.begin(), aar->y_m.end(), y) - aar->y_m.begin(),
+        static_cast<std::ptrdiff_t>(aar->y_m.size()) - 1));
+    const double t = (y - aar->y_m[k - 1]) / (aar->y_m[k] - aar->y_m[k - 1]);
+    wheel->add_y_m(y);
+    wheel->add_z_m(aar->z_m[k - 1] + t * (aar->z_m[k] - aar->z_m[k - 1]));
+  }
+  std::vector<std::string> ids;
+  for (int i = 0; i < 4; ++i) {
+    v1::SubmitJobRequest request;
+    *request.mutable_spec() = spec;
+    // And 10 kB of labels each: four jobs are more than half a 64 KiB message.
+    for (int k = 0; k < 10; ++k)
+      (*request.mutable_labels())["note" + std::to_string(k)] =
+          std::string(1000, static_cast<char>('a' + k));
+    grpc::ClientContext context;
+    v1::Job job;
+    const grpc::Status s = stub_->SubmitJob(&context, request, &job);
+    ASSERT_TRUE(s.ok()) << s.error_message();
+    ids.push_back(job.job_id());
+  }
+  std::vector<std::string> listed_ids;
+  v1::ListJobsRequest page;
+  int pages = 0;
+  do {
+    grpc::ClientContext context;
+    v1::ListJobsResponse listed;
+    ASSERT_TRUE(stub_->ListJobs(&context, page, &listed).ok());
+    ++pages;
+    EXPECT_LE(listed.ByteSizeLong(), 65536u / 2);
+    for (const auto& j : listed.jobs()) {
+      listed_ids.push_back(j.job_id());
+      EXPECT_EQ(j.spec().wheel_profile().inline_().name(), "fine-wheel");
+      EXPECT_EQ(j.spec().wheel_profile().inline_().y_m_size(), 0);
+      EXPECT_EQ(j.labels().size(), 10u);
+    }
+    page.set_page_token(listed.next_page_token());
+  } while (!page.page_token().empty() && pages < 10);
+  EXPECT_EQ(listed_ids, ids);
+  EXPECT_GT(pages, 1);
+  grpc::ClientContext get_context;
+  v1::GetJobRequest get;
+  get.set_job_id(ids[0]);
+  v1::Job whole;
+  ASSERT_TRUE(stub_->GetJob(&get_context, get, &whole).ok());
+  EXPECT_EQ(whole.spec().wheel_profile().inline_().y_m_size(), 1500);
+  const auto cli = Cli({"jobs", "--json"});
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  EXPECT_EQ(nlohmann::json::parse(cli.out).size(), 4u);
 }
 
 // A long job is cancelled promptly; its watcher ends with CANCELLED and the CLI exits 1.
@@ -584,6 +735,89 @@ TEST_F(JobsTest, SurvivesKillNineMidJobWithTheResultOfAnUninterruptedRun) {
 // With a checkpoint at every progress report, a job killed with -9 goes on from its last
 // checkpoint instead of its start, and one stopped by SIGTERM goes on from where it stopped; it
 // ends with exactly the result and the time history of an uninterrupted run, every event once.
+// A wear history larger than one message: GetWearHistory says so in words (RESOURCE_EXHAUSTED
+// naming StreamWearHistory), StreamWearHistory brings it in chunks each within the limit, and
+// the CLI's history and fetch read it whole.
+TEST_F(JobsTest, AWearHistoryLargerThanOneMessageIsStreamedInChunks) {
+  constexpr int kLimit = 65536;  // the daemon's smallest --max-message-bytes
+  ASSERT_EQ(daemon_->Stop(SIGTERM, std::chrono::seconds(10)), 0);
+  Start({"--max-message-bytes", std::to_string(kLimit)});
+  v1::JobSpec spec = QuickstartSpec();
+  spec.set_simulated_time_s(4);
+  const std::string job = Submit(spec).job_id();
+  ASSERT_EQ(WatchAll(job).back().state().state(), v1::JOB_STATE_SUCCEEDED);
+
+  v1::GetWearHistoryRequest request;
+  request.set_job_id(job);
+  request.set_wheel(v1::WHEEL_LF);
+  {
+    grpc::ClientContext context;
+    v1::WearHistory whole;
+    const grpc::Status s = stub_->GetWearHistory(&context, request, &whole);
+    ASSERT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+    EXPECT_THAT(s.error_message(), HasSubstr("read it with StreamWearHistory"));
+  }
+  grpc::ClientContext context;
+  auto reader = stub_->StreamWearHistory(&context, request);
+  v1::WearHistory chunk;
+  int chunks = 0;
+  std::vector<std::uint32_t> sequences;
+  while (reader->Read(&chunk)) {
+    ++chunks;
+    EXPECT_EQ(chunk.job_id(), job);
+    EXPECT_EQ(chunk.wheel(), v1::WHEEL_LF);
+    EXPECT_LE(chunk.ByteSizeLong(), static_cast<size_t>(kLimit));
+    for (const auto& snap : chunk.snapshots()) sequences.push_back(snap.sequence());
+  }
+  ASSERT_TRUE(reader->Finish().ok());
+  EXPECT_GT(chunks, 1);
+  for (size_t i = 0; i < sequences.size(); ++i) EXPECT_EQ(sequences[i], i);
+
+  const auto history = Cli({"history", job, "--wheel", "LF", "--format", "json"});
+  ASSERT_EQ(history.exit_code, 0) << history.err;
+  EXPECT_EQ(nlohmann::json::parse(history.out).size(), sequences.size());
+  const auto fetched = Cli({"fetch", job, "--out", (dir_.path() / "fetched").string()});
+  ASSERT_EQ(fetched.exit_code, 0) << fetched.err;
+  EXPECT_TRUE(std::filesystem::exists(dir_.path() / "fetched" / "profiles.svg"));
+}
+
+// `wheelwear watch` outlives a restart of the daemon: the stream drops, the CLI retries with a
+// growing pause for up to --timeout, resumes from the last seq it saw and prints every event
+// once, in order, to the end.
+TEST_F(JobsTest, TheCliWatchSurvivesARestartOfTheDaemon) {
+  const int port = daemon_->port();
+  const std::vector<std::string> args = {
+      "--listen", "127.0.0.1:" + std::to_string(port), "--workers",
+      "1",        "--checkpoint-interval-s",           "0"};
+  ASSERT_EQ(daemon_->Stop(SIGTERM, std::chrono::seconds(10)), 0);
+  Start(args);
+  v1::JobSpec spec = QuickstartSpec();
+  spec.set_simulated_time_s(8);
+  const std::string job = Submit(spec).job_id();
+  auto watch = std::async(std::launch::async, [&] {
+    return RunCommand({WHEELWEAR_BINARY, "--server", "127.0.0.1:" + std::to_string(port),
+                       "--timeout", "30", "watch", job, "--json"},
+                      std::chrono::seconds(300));
+  });
+  StopAfterProgress(job, 3, SIGTERM);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the watcher retries meanwhile
+  Start(args);
+  ASSERT_EQ(daemon_->port(), port);
+  const CommandResult r = watch.get();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::uint64_t expected = 1;
+  std::string last_state;
+  for (std::string line; std::getline(lines, line);) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j.at("seq").get<std::uint64_t>(), expected) << line;
+    expected = j.at("seq").get<std::uint64_t>() + 1;
+    if (j.at("type") == "state") last_state = j.at("state");
+  }
+  EXPECT_EQ(last_state, "SUCCEEDED");
+  EXPECT_EQ(expected - 1, WatchAll(job).size());
+}
+
 TEST_F(JobsTest, GoesOnFromItsCheckpointAfterKillNineAndAfterSigterm) {
   ASSERT_EQ(daemon_->Stop(SIGTERM, std::chrono::seconds(10)), 0);
   const std::vector<std::string> args = {"--workers", "1", "--checkpoint-interval-s", "0"};

@@ -58,7 +58,8 @@ TEST_F(LimitsTest, EachLimitIsSettableAndRefusesClearly) {
       ++accepted;
     } else {
       EXPECT_EQ(r.exit_code, 3);
-      EXPECT_THAT(r.err, HasSubstr("the queue is full (2 jobs)"));
+      // RESOURCE_EXHAUSTED in the CLI's own words (not "unreachable").
+      EXPECT_THAT(r.err, HasSubstr("is at a limit: the queue is full (2 jobs)"));
     }
   }
   EXPECT_GE(accepted, 2);
@@ -78,6 +79,7 @@ TEST_F(LimitsTest, EachLimitIsSettableAndRefusesClearly) {
   const auto too_big =
       Cli({"profiles", "upload", Profile(20000), "--name", "p20k", "--kind", "wheel"});
   EXPECT_EQ(too_big.exit_code, 3);
+  EXPECT_THAT(too_big.err, HasSubstr("is at a limit: "));
   EXPECT_THAT(too_big.err, HasSubstr("larger than max"));
 
   const auto status = Cli({"status", "--json"});

@@ -1,6 +1,8 @@
 // The daemon's optional security, with the real binaries on loopback: bearer tokens
 // (--auth-token-file, the CLI's --token-file), TLS with a test CA made by openssl (--tls-cert,
 // --tls-key, the CLI's --tls-ca) and client certificates (--tls-client-ca).
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 
 #include <gmock/gmock.h>
@@ -15,6 +17,7 @@ namespace wheelwear::testing {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 const std::string kQuickstart = std::string(WHEELWEAR_SOURCE_DIR) + "/examples/quickstart.json";
 
 class SecurityTest : public ::testing::Test {
@@ -78,6 +81,49 @@ TEST_F(SecurityTest, BearerTokensAreRequiredWhenConfigured) {
   v1::StartWorkResponse started;
   EXPECT_EQ(stub->StartWork(&worker, start, &started).error_code(),
             grpc::StatusCode::UNAUTHENTICATED);
+  // The scheme's name is case-insensitive (RFC 7235 section 2.1).
+  for (const char* scheme : {"bearer first-token", "BEARER  first-token"}) {
+    grpc::ClientContext lower;
+    lower.AddMetadata("authorization", scheme);
+    v1::ListJobsResponse listed;
+    const grpc::Status s = stub->ListJobs(&lower, request, &listed);
+    EXPECT_TRUE(s.ok()) << scheme << ": " << s.error_message();
+  }
+}
+
+// Beyond loopback the API is never open by accident: neither tokens nor TLS stops the start,
+// unless --allow-insecure says so; either one lets it start.
+TEST_F(SecurityTest, ListeningBeyondLoopbackNeedsProtection) {
+  const std::string data = (dir_.path() / "data").string();
+  const auto open = RunCommand({WHEELWEARD_BINARY, "--listen", "0.0.0.0:0", "--data-dir", data});
+  EXPECT_EQ(open.exit_code, 1);
+  EXPECT_THAT(open.err, HasSubstr("--listen 0.0.0.0:0: beyond loopback"));
+  EXPECT_THAT(open.err, HasSubstr("--allow-insecure"));
+  EXPECT_EQ(std::count(open.err.begin(), open.err.end(), '\n'), 1) << open.err;
+
+  // DaemonProcess listens on 127.0.0.1 unless told otherwise; the last --listen counts.
+  auto insecure = Daemon({"--listen", "0.0.0.0:0", "--allow-insecure"});
+  const auto health = Cli(*insecure, {"health"});
+  EXPECT_EQ(health.exit_code, 0) << health.err;
+  EXPECT_THAT(Slurp(insecure->log_path()), HasSubstr("plaintext beyond loopback"));
+  insecure.reset();
+
+  const std::string tokens = File("tokens", "a-token\n");
+  std::filesystem::permissions(
+      tokens, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  auto with_tokens = Daemon({"--listen", "0.0.0.0:0", "--auth-token-file", tokens});
+  const auto jobs = Cli(*with_tokens, {"--token-file", tokens, "jobs", "--json"});
+  EXPECT_EQ(jobs.exit_code, 0) << jobs.err;
+  EXPECT_THAT(Slurp(with_tokens->log_path()), Not(HasSubstr("readable by other users")));
+}
+
+// A token file others can read works, with a warning in the log.
+TEST_F(SecurityTest, AWorldReadableTokenFileIsWarnedOf) {
+  const std::string tokens = File("tokens", "a-token\n");
+  std::filesystem::permissions(tokens, std::filesystem::perms::others_read,
+                               std::filesystem::perm_options::add);
+  auto d = Daemon({"--auth-token-file", tokens});
+  EXPECT_THAT(Slurp(d->log_path()), HasSubstr("readable by other users (chmod 600 it)"));
 }
 
 // TLS with a certificate of a test CA: a client trusting that CA talks to it, a plaintext one
