@@ -113,10 +113,17 @@ void RegisterServerCommands(CLI::App& app, const GlobalOptions& global) {
                                     {"committed", w.committed()},
                                     {"batches", w.batches()},
                                     {"coalesced", w.coalesced()},
-                                    {"producers_wait_s", w.producers_wait_s()}}}}
+                                    {"dropped", w.dropped()},
+                                    {"producers_wait_s", w.producers_wait_s()}}},
+                                  {"storage_fault", s.storage_fault()},
+                                  {"storage_fault_s", s.storage_fault_s()}}
                        .dump()
                 << "\n";
       return;
+    }
+    if (!s.storage_fault().empty()) {
+      std::printf("STORAGE FULL for %.0f s, running jobs waiting: %s\n", s.storage_fault_s(),
+                  s.storage_fault().c_str());
     }
     std::printf("executor %s, %u workers, up %.0f s\n", s.executor().c_str(), s.workers(),
                 s.uptime_s());
@@ -127,12 +134,13 @@ void RegisterServerCommands(CLI::App& app, const GlobalOptions& global) {
     const auto& w = s.writer();
     std::printf(
         "event writer: %llu queued (at most %llu), %llu written in %llu transactions, "
-        "%llu progress coalesced, runs waited %.2f s\n",
+        "%llu progress coalesced, %llu dropped, runs waited %.2f s\n",
         static_cast<unsigned long long>(w.queued()),
         static_cast<unsigned long long>(w.max_queued()),
         static_cast<unsigned long long>(w.committed()),
         static_cast<unsigned long long>(w.batches()),
-        static_cast<unsigned long long>(w.coalesced()), w.producers_wait_s());
+        static_cast<unsigned long long>(w.coalesced()),
+        static_cast<unsigned long long>(w.dropped()), w.producers_wait_s());
   });
 }
 

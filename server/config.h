@@ -1,6 +1,7 @@
 // Settings of the daemon, from its command line (server/main.cc).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -23,6 +24,10 @@ struct DaemonConfig {
   size_t max_message_bytes = 16 << 20;
   // The writer of running jobs' events: events queued at most (storage/event_writer.h).
   size_t writer_max_queued_events = 1024;
+  // Seconds the events of running jobs wait for space on a full disk before their jobs fail.
+  double storage_full_timeout_s = 600;
+  // The database file at most, in bytes (0: as the disk allows); beyond, as on a full disk.
+  std::uint64_t max_database_bytes = 0;
   // Wall-clock seconds between checkpoints of a running job's engine (0: every progress report).
   double checkpoint_interval_s = 10;
   // TLS: the server's certificate chain and key (PEM files); with a client CA, clients must

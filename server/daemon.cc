@@ -45,6 +45,15 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
     return false;
   }
   spdlog::info("database {} at schema version {}", db_path.string(), database_->schema_version());
+  if (config.max_database_bytes > 0) {
+    std::uint64_t in_force = 0;
+    if (storage::Status s = database_->SetMaxBytes(config.max_database_bytes, &in_force); !s.ok()) {
+      *error = "--max-database-bytes: " + s.message();
+      return false;
+    }
+    spdlog::info("database capped at {} bytes (--max-database-bytes {})", in_force,
+                 config.max_database_bytes);
+  }
   // A second connection for the read-only calls: in WAL mode they do not wait for commits.
   if (storage::Status s = storage::Database::Open(db_path, &reader_); !s.ok()) {
     *error = s.message();
@@ -64,6 +73,8 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
   job_options.writer.max_events = config.writer_max_queued_events;
   job_options.checkpoint_interval =
       std::chrono::milliseconds(std::llround(config.checkpoint_interval_s * 1000));
+  job_options.storage_full_timeout =
+      std::chrono::milliseconds(std::llround(config.storage_full_timeout_s * 1000));
   job_options.slurm = config.slurm;
   job_options.slurm_max_attempts = config.slurm_max_attempts;
   if (job_options.slurm.work_dir.empty()) job_options.slurm.work_dir = config.data_dir / "slurm";
@@ -142,7 +153,10 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
   // wildcard host means loopback for workers on this machine (--slurm-worker-server otherwise).
   std::string host = config.listen_address.substr(0, config.listen_address.rfind(':'));
   if (host == "0.0.0.0" || host == "[::]" || host.empty()) host = "127.0.0.1";
-  jobs_->Start(host + ":" + std::to_string(port_));
+  // Health follows the database's room: NOT_SERVING while nothing can be stored.
+  grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService();
+  jobs_->Start(host + ":" + std::to_string(port_),
+               [health](bool writable) { health->SetServingStatus(writable); });
 
   if (!config.port_file.empty()) {
     // Written whole, then renamed, so a reader never sees half a number.

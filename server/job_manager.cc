@@ -38,6 +38,9 @@ grpc::Status ToGrpc(const storage::Status& s) {
       return {grpc::StatusCode::INVALID_ARGUMENT, s.message()};
     case C::kBusy:
       return {grpc::StatusCode::UNAVAILABLE, s.message()};
+    case C::kFull:
+      // Transient for the caller: it holds on and tries again once space is freed.
+      return {grpc::StatusCode::UNAVAILABLE, "storage full (try again later): " + s.message()};
     default:
       return {grpc::StatusCode::INTERNAL, s.message()};
   }
@@ -225,9 +228,11 @@ JobManager::JobManager(storage::Database* db, const JobManagerOptions& options,
       [this](std::vector<storage::EventWriter::Item>* batch) { Write(batch); }, options.writer);
 }
 
-void JobManager::Start(const std::string& daemon_address) {
+void JobManager::Start(const std::string& daemon_address,
+                       std::function<void(bool writable)> on_storage_health) {
   std::lock_guard lock(mu_);
   if (!workers_.empty() || stopping_) return;
+  on_storage_health_ = std::move(on_storage_health);
   if (UsesSlurm()) {
     SlurmOptions o = options_.slurm;
     if (o.server_address.empty()) o.server_address = daemon_address;
@@ -326,7 +331,16 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* jo
   *j.mutable_spec() = request.spec();
   *j.mutable_labels() = request.labels();
   storage::JobStore jobs(db_);
-  const storage::Status s = jobs.Create(j, NowMs(), job);
+  // The job and its first event commit together: a full disk refuses the job whole.
+  const storage::Status s = db_->Transaction("creating job " + j.job_id(), [&] {
+    storage::Status created = jobs.Create(j, NowMs(), job);
+    if (!created.ok()) return created;
+    last_seq_[j.job_id()] = 0;
+    v1::JobEvent e;
+    e.mutable_state()->set_state(v1::JOB_STATE_QUEUED);
+    return Emit(j.job_id(), e);
+  });
+  Publish(s.ok());
   if (s.code() == storage::Status::Code::kAlreadyExists) {
     // A retry of the same submission gets the job it made; another submission under the same
     // request id is refused rather than answered with a job that is not what it asked for.
@@ -342,12 +356,11 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* jo
             "client_request_id: \"" + request.client_request_id() + "\" already made job " +
                 made_id + " with another spec or labels; use a new id for a new job"};
   }
-  if (!s.ok()) return ToGrpc(s);
+  if (!s.ok()) {
+    last_seq_.erase(j.job_id());
+    return ToGrpc(s);
+  }
   if (storage::Status g = jobs.Get(j.job_id(), job); !g.ok()) return ToGrpc(g);
-  last_seq_[j.job_id()] = 0;
-  v1::JobEvent e;
-  e.mutable_state()->set_state(v1::JOB_STATE_QUEUED);
-  Emit(j.job_id(), e);
   queue_.push_back(j.job_id());
   spdlog::info("job {} QUEUED", j.job_id());
   work_cv_.notify_one();
@@ -355,13 +368,12 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* jo
 }
 
 // Called with mu_ held.
-void JobManager::Emit(const std::string& job_id, v1::JobEvent event) {
+storage::Status JobManager::Emit(const std::string& job_id, v1::JobEvent event) {
   event.set_seq(++last_seq_[job_id]);
   *event.mutable_time() = google::protobuf::util::TimeUtil::MillisecondsToTimestamp(NowMs());
   if (storage::Status s = storage::EventLog(db_).Append(job_id, {event}); !s.ok()) {
-    spdlog::error("job {}: {}", job_id, s.message());
     storage::EventLog(db_).LastSeq(job_id, &last_seq_[job_id]);  // no gap for the next one
-    return;
+    return storage::Status::Error(s.code(), "job " + job_id + ": " + s.message());
   }
   if (db_->in_transaction()) {
     uncommitted_.emplace_back(job_id, std::move(event));
@@ -369,6 +381,7 @@ void JobManager::Emit(const std::string& job_id, v1::JobEvent event) {
     Remember(job_id, std::move(event));
     event_cv_.notify_all();
   }
+  return storage::Status::Ok();
 }
 
 void JobManager::Remember(const std::string& job_id, v1::JobEvent event) {
@@ -437,14 +450,27 @@ std::uint64_t JobManager::StoredRunEvents(const std::string& id) {
 
 void JobManager::Write(std::vector<storage::EventWriter::Item>* batch) {
   // A database locked by another connection (or a disk that does not answer within the busy
-  // timeout) holds the batch here, not lost: the runs go on until the writer's queue is full.
+  // timeout) holds the batch here, not lost: the runs go on until the writer's queue is full,
+  // then wait behind it. A full disk (or the --max-database-bytes quota) holds it the same way,
+  // reported in status and health, until space is freed or storage_full_timeout has passed;
+  // then the batch's jobs fail with the reason (their unstored events are dropped, never
+  // acknowledged to anyone).
   for (int attempt = 1;; ++attempt) {
     std::unique_lock lock(mu_);
+    // Of a job failed for want of space only its end is stored, and as that failure.
+    std::erase_if(*batch, [&](storage::EventWriter::Item& item) {
+      const auto failed = storage_failed_.find(item.job_id);
+      if (failed == storage_failed_.end()) return false;
+      if (!item.event.has_state() || !Terminal(item.event.state().state())) return true;
+      item.event.mutable_state()->set_state(v1::JOB_STATE_FAILED);
+      item.event.mutable_state()->set_reason(failed->second);
+      return false;
+    });
     const storage::Status s = db_->Transaction(
         "writing " + std::to_string(batch->size()) + " events of running jobs", [&] {
           for (const auto& item : *batch) {
             if (!item.checkpoint) {
-              IngestLocked(item.job_id, item.event);
+              if (storage::Status e = IngestLocked(item.job_id, item.event); !e.ok()) return e;
               continue;
             }
             // Behind every event before it: a resumed run makes none of those again.
@@ -458,45 +484,108 @@ void JobManager::Write(std::vector<storage::EventWriter::Item>* batch) {
           return storage::Status::Ok();
         });
     Publish(s.ok());
-    if (s.ok()) return;
-    if (s.code() != storage::Status::Code::kBusy || (stopping_ && attempt >= 3)) {
-      // Lost events of a job that has not ended are made again by its replay at the next start.
-      spdlog::error("{}", s.message());
+    if (s.ok()) {
+      for (const auto& item : *batch) {
+        if (item.event.has_state() && Terminal(item.event.state().state())) {
+          storage_failed_.erase(item.job_id);
+        }
+      }
+      if (storage_fault_) ClearStorageFault();
       return;
     }
-    spdlog::warn("{} (attempt {}); trying again", s.message(), attempt);
+    const bool full = s.code() == storage::Status::Code::kFull;
+    if ((!full && s.code() != storage::Status::Code::kBusy) || (stopping_ && attempt >= 3)) {
+      // Lost events of a job that has not ended are made again by its replay at the next start.
+      spdlog::error("{}", s.message());
+      batch->clear();  // none stored
+      return;
+    }
+    if (full) {
+      NoteStorageFull(s.message());
+      if (std::chrono::steady_clock::now() - storage_fault_since_ > options_.storage_full_timeout) {
+        FailForStorage(*batch);
+      }
+    } else {
+      spdlog::warn("{} (attempt {}); trying again", s.message(), attempt);
+    }
     lock.unlock();
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::this_thread::sleep_for(std::chrono::milliseconds(full ? 500 : 100));
   }
 }
 
-void JobManager::Ingest(const std::string& id, const v1::JobEvent& e) {
-  // The event and what it carries commit together: a crash leaves both or neither.
-  const storage::Status s = db_->Transaction("taking in an event of " + id, [&] {
-    IngestLocked(id, e);
-    return storage::Status::Ok();
-  });
-  Publish(s.ok());
+void JobManager::NoteStorageFull(const std::string& message) {
+  const auto now = std::chrono::steady_clock::now();
+  if (!storage_fault_) {
+    storage_fault_since_ = now;
+    storage_fault_logged_ = now;
+    spdlog::error(
+        "storage full: {}; holding the events of running jobs until space is freed "
+        "(their runs wait), failing them after {} s",
+        message, std::chrono::duration<double>(options_.storage_full_timeout).count());
+    if (on_storage_health_) on_storage_health_(false);
+  } else if (now - storage_fault_logged_ > std::chrono::seconds(30)) {
+    storage_fault_logged_ = now;
+    spdlog::warn("storage still full after {:.0f} s: {}",
+                 std::chrono::duration<double>(now - storage_fault_since_).count(), message);
+  }
+  storage_fault_ = message;
 }
 
-void JobManager::IngestLocked(const std::string& id, const v1::JobEvent& e) {
+void JobManager::ClearStorageFault() {
+  spdlog::info(
+      "storage writable again after {:.1f} s",
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - storage_fault_since_)
+          .count());
+  storage_fault_.reset();
+  if (on_storage_health_) on_storage_health_(true);
+}
+
+void JobManager::FailForStorage(const std::vector<storage::EventWriter::Item>& batch) {
+  const std::string reason =
+      "storage full for more than " +
+      std::to_string(
+          std::chrono::duration_cast<std::chrono::seconds>(options_.storage_full_timeout).count()) +
+      " s (--storage-full-timeout-s): " + storage_fault_.value_or("");
+  bool any = false;
+  for (const auto& item : batch) {
+    if (storage_failed_.emplace(item.job_id, reason).second) {
+      spdlog::error("job {}: failing it: {}", item.job_id, reason);
+      any = true;
+    }
+  }
+  if (any) interrupts_.fetch_add(1);  // its run stops at its next report
+}
+
+storage::Status JobManager::Ingest(const std::string& id, const v1::JobEvent& e) {
+  // The event and what it carries commit together: a crash leaves both or neither.
+  const storage::Status s =
+      db_->Transaction("taking in an event of " + id, [&] { return IngestLocked(id, e); });
+  Publish(s.ok());
+  if (!s.ok()) spdlog::error("{}", s.message());
+  return s;
+}
+
+storage::Status JobManager::IngestLocked(const std::string& id, const v1::JobEvent& e) {
+  // Every store's answer is checked: an event is never committed without what it carries (a
+  // full disk fails one statement and leaves the transaction open).
+  storage::Status s;
   switch (e.event_case()) {
     case v1::JobEvent::kProgress:
-      storage::JobStore(db_).SetProgress(id, e.progress().fraction());
+      s = storage::JobStore(db_).SetProgress(id, e.progress().fraction());
       break;
     case v1::JobEvent::kSnapshot:
-      storage::SnapshotStore(db_).Put(id, e.snapshot());
+      s = storage::SnapshotStore(db_).Put(id, e.snapshot());
       break;
     case v1::JobEvent::kResult:
-      storage::ResultStore(db_).Put(id, e.result());
+      s = storage::ResultStore(db_).Put(id, e.result());
       break;
     case v1::JobEvent::kState: {
       const v1::JobState state = e.state().state();
       if (state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_STOPPED) {
-        storage::JobStore(db_).SetProgress(id, 1.0);
+        s = storage::JobStore(db_).SetProgress(id, 1.0);
       }
-      storage::JobStore(db_).SetState(id, state, e.state().reason(), NowMs());
-      if (Terminal(state)) {
+      if (s.ok()) s = storage::JobStore(db_).SetState(id, state, e.state().reason(), NowMs());
+      if (s.ok() && Terminal(state)) {
         cancel_requested_.erase(id);
         handed_.erase(id);
         ended_in_slurm_.erase(id);
@@ -507,7 +596,8 @@ void JobManager::IngestLocked(const std::string& id, const v1::JobEvent& e) {
     default:
       break;
   }
-  Emit(id, e);
+  if (!s.ok()) return s;
+  return Emit(id, e);
 }
 
 void JobManager::ChangeState(const std::string& id, v1::JobState state, const std::string& reason) {
@@ -602,7 +692,7 @@ void JobManager::RunLocal(const std::string& id) {
     if (interrupts_.load() != interrupts) {
       std::lock_guard lock(mu_);
       interrupts = interrupts_.load();
-      if (cancel_requested_.count(id) != 0) return false;
+      if (cancel_requested_.count(id) != 0 || storage_failed_.count(id) != 0) return false;
       shutting_down = stopping_;
     }
     if (e.run_index() > stored) writer_->Append(id, std::move(e));  // else stored before
@@ -618,7 +708,8 @@ void JobManager::RunLocal(const std::string& id) {
       return;
     }
   }
-  // Behind the run's events, and stored before the worker takes another job.
+  // Behind the run's events, and stored before the worker takes another job. (Of a job failed
+  // for want of space, Write stores the end as that failure.)
   std::uint64_t ticket = 0;
   for (const auto& e : outcome.final_events) ticket = writer_->Append(id, e);
   writer_->WaitCommitted(ticket);
@@ -656,7 +747,7 @@ grpc::Status JobManager::List(const v1::ListJobsRequest& request, v1::ListJobsRe
     WithoutInlinePoints(&jobs[i]);
     const size_t job_bytes = jobs[i].ByteSizeLong();
     if (i > 0 && bytes + job_bytes > max_bytes) {
-      response->set_next_page_token(jobs[i - 1].job_id());
+      response->set_next_page_token(response->jobs(response->jobs_size() - 1).job_id());
       return grpc::Status::OK;
     }
     bytes += job_bytes;
@@ -1015,7 +1106,7 @@ grpc::Status JobManager::SubmitSweep(const v1::SubmitSweepRequest& request, v1::
       last_seq_[j.job_id()] = 0;
       v1::JobEvent e;
       e.mutable_state()->set_state(v1::JOB_STATE_QUEUED);
-      Emit(j.job_id(), e);
+      if (st = Emit(j.job_id(), e); !st.ok()) return st;
     }
     return st;
   });
@@ -1152,7 +1243,7 @@ grpc::Status JobManager::ReportWork(const std::string& token, const v1::ReportWo
       // Only the end of the run is the worker's to say; RUNNING was set by StartWork.
       const bool own = e.event_case() != v1::JobEvent::kState || Terminal(e.state().state());
       if (fresh && own) {
-        IngestLocked(id, e);
+        if (storage::Status st = IngestLocked(id, e); !st.ok()) return st;
         ended = ended || (e.has_state() && Terminal(e.state().state()));
       }
     }
@@ -1168,7 +1259,12 @@ grpc::Status JobManager::ReportWork(const std::string& token, const v1::ReportWo
     return storage::ExecutorStore(db_).SetReportedSeq(id, std::max(last, record.reported_seq));
   });
   Publish(s.ok());
-  if (!s.ok()) return ToGrpc(s);
+  if (!s.ok()) {
+    // The worker tries again (UNAVAILABLE), as for a busy database; meanwhile it is reported.
+    if (s.code() == storage::Status::Code::kFull) NoteStorageFull(s.message());
+    return ToGrpc(s);
+  }
+  if (storage_fault_) ClearStorageFault();
   response->set_cancel(cancel_requested_.count(id) != 0);
   return grpc::Status::OK;
 }
@@ -1340,6 +1436,11 @@ grpc::Status JobManager::Status(v1::ServerStatus* status) {
   ws->set_batches(w.batches);
   ws->set_coalesced(w.coalesced);
   ws->set_producers_wait_s(w.waited_s);
+  ws->set_dropped(w.dropped);
+  if (storage_fault_) {
+    status->set_storage_fault(*storage_fault_);
+    status->set_storage_fault_s(std::chrono::duration<double>(now - storage_fault_since_).count());
+  }
   return grpc::Status::OK;
 }
 

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -49,6 +50,9 @@ struct JobManagerOptions {
   // Wall-clock time between two checkpoints of a local run's engine (0: at every progress
   // report); a run resumed after a crash goes on from its last one.
   std::chrono::milliseconds checkpoint_interval{10000};
+  // How long the events of running jobs wait for space on a full disk (or database quota)
+  // before their jobs fail with the reason.
+  std::chrono::milliseconds storage_full_timeout{600000};
 };
 
 class JobManager {
@@ -64,7 +68,11 @@ class JobManager {
 
   // Starts the workers (or the Slurm dispatcher, whose workers report to `daemon_address` unless
   // the Slurm options name another address). Jobs submitted before wait in the queue.
-  void Start(const std::string& daemon_address);
+  // `on_storage_health`, when set, is told when the database becomes unwritable for want of
+  // space (false) and writable again (true); it is called with the manager's lock held and must
+  // not call back into the manager.
+  void Start(const std::string& daemon_address,
+             std::function<void(bool writable)> on_storage_health = nullptr);
 
   grpc::Status Submit(const v1::SubmitJobRequest& request, v1::Job* job);
   grpc::Status Get(const std::string& job_id, v1::Job* job);
@@ -125,16 +133,23 @@ class JobManager {
   // Writes a batch of local runs' events in one transaction (the writer's commit).
   void Write(std::vector<storage::EventWriter::Item>* batch);
   // Appends one event of a job (its seq assigned here) and wakes the watchers.
-  void Emit(const std::string& job_id, v1::JobEvent event);
+  storage::Status Emit(const std::string& job_id, v1::JobEvent event);
   // After a transaction that emitted events: committed, they join the recent events; rolled
   // back, they are dropped and their jobs' sequence numbers read again from storage.
   void Publish(bool committed);
   void Remember(const std::string& job_id, v1::JobEvent event);
   // Takes in one event of a running job, storing what it carries (progress, snapshot, result,
   // state), then emits it. Called with mu_ held.
-  void Ingest(const std::string& job_id, const v1::JobEvent& event);
+  storage::Status Ingest(const std::string& job_id, const v1::JobEvent& event);
   // The same, inside the caller's transaction.
-  void IngestLocked(const std::string& job_id, const v1::JobEvent& event);
+  storage::Status IngestLocked(const std::string& job_id, const v1::JobEvent& event);
+  // A full disk: noted (status, health, the log once per 30 s) and cleared at the next commit.
+  // Called with mu_ held.
+  void NoteStorageFull(const std::string& message);
+  void ClearStorageFault();
+  // Marks the jobs of a batch that cannot be written to fail with the reason. Called with mu_
+  // held.
+  void FailForStorage(const std::vector<storage::EventWriter::Item>& batch);
   // The last run_index of a job's stored progress, snapshot and history events: what a replay
   // skips.
   std::uint64_t StoredRunEvents(const std::string& job_id);
@@ -199,6 +214,13 @@ class JobManager {
   std::set<std::string> handed_;
   std::map<std::string, int> retry_;  // jobs to hand over again, with their next attempt
   std::map<std::string, std::chrono::steady_clock::time_point> ended_in_slurm_;
+  // The database cannot be written for want of space: since when, and why.
+  std::optional<std::string> storage_fault_;
+  std::chrono::steady_clock::time_point storage_fault_since_;
+  std::chrono::steady_clock::time_point storage_fault_logged_;
+  // Jobs failed for want of space, with the reason, until their FAILED state is stored.
+  std::map<std::string, std::string> storage_failed_;
+  std::function<void(bool)> on_storage_health_;  // set by Start
   // Throughput: jobs ended in the last 10 minutes, with their simulated time.
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::deque<std::pair<std::chrono::steady_clock::time_point, double>> ended_;

@@ -78,6 +78,15 @@ int main(int argc, char** argv) {
                  "goes on after a crash; 0: at every progress report")
       ->check(CLI::Range(0.0, 86400.0))
       ->capture_default_str();
+  app.add_option("--storage-full-timeout-s", config.storage_full_timeout_s,
+                 "seconds running jobs wait for space when the disk (or --max-database-bytes) is "
+                 "full before they fail with the reason; their events are held meanwhile")
+      ->check(CLI::Range(1.0, 1e7))
+      ->capture_default_str();
+  app.add_option("--max-database-bytes", config.max_database_bytes,
+                 "the database file at most, in bytes (0: as the disk allows); beyond it the "
+                 "daemon behaves as on a full disk")
+      ->capture_default_str();
   app.add_option("--max-sweep-jobs", config.max_sweep_jobs, "combinations of one sweep at most")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();

@@ -1,5 +1,6 @@
 #include "storage/database.h"
 
+#include <algorithm>
 #include <string>
 #include <system_error>
 
@@ -114,6 +115,20 @@ Status Database::Transaction(const std::string& what, const std::function<Status
 }
 
 bool Database::in_transaction() const { return sqlite3_get_autocommit(db_) == 0; }
+
+Status Database::SetMaxBytes(std::uint64_t bytes, std::uint64_t* in_force) {
+  int page_size = 0;
+  if (Status s = QueryInt(db_, "PRAGMA page_size", &page_size); !s.ok()) return s;
+  const std::uint64_t pages = std::clamp<std::uint64_t>(
+      bytes / static_cast<std::uint64_t>(page_size), 1, std::uint64_t{0x7fffffff});
+  int max_pages = 0;
+  const std::string sql = "PRAGMA max_page_count = " + std::to_string(pages);
+  if (Status s = QueryInt(db_, sql.c_str(), &max_pages); !s.ok()) {
+    return s;
+  }
+  *in_force = static_cast<std::uint64_t>(max_pages) * static_cast<std::uint64_t>(page_size);
+  return Status::Ok();
+}
 
 std::string Database::journal_mode() const {
   sqlite3_stmt* stmt = nullptr;

@@ -2,6 +2,7 @@
 // kept current by versioned migrations (PRAGMA user_version). No SQL lives outside storage/.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -37,6 +38,10 @@ class Database {
   // For the stores of storage/ only.
   sqlite3* handle() const { return db_; }
   const std::filesystem::path& path() const { return path_; }
+  // Caps the file at about `bytes` (PRAGMA max_page_count): a write beyond fails with kFull, as
+  // on a full disk. Never below the current size (SQLite keeps the file's pages). Returns the
+  // cap in force, in bytes.
+  Status SetMaxBytes(std::uint64_t bytes, std::uint64_t* in_force);
   // "wal" when write-ahead logging is in force.
   std::string journal_mode() const;
 

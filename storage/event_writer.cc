@@ -23,12 +23,15 @@ std::uint64_t EventWriter::Add(Item item) {
   std::unique_lock lock(mu_);
   ++stats_.appended;
   if (stopped_) {
-    item.ticket = next_ticket_++;
+    const std::uint64_t ticket = item.ticket = next_ticket_++;
     std::vector<Item> batch;
     batch.push_back(std::move(item));
     lock.unlock();
     commit_(&batch);
-    return batch.back().ticket;
+    lock.lock();
+    stats_.committed += batch.size();
+    stats_.dropped += 1 - batch.size();
+    return ticket;
   }
   // An item bigger than the whole bound goes alone rather than never.
   auto room = [&] {
@@ -82,13 +85,16 @@ void EventWriter::Run() {
       queue_.pop_front();
     }
     room_cv_.notify_all();
+    const std::uint64_t last_ticket = batch.back().ticket;
+    const size_t taken = batch.size();
     lock.unlock();
     commit_(&batch);
     lock.lock();
     // Batches leave the queue from its front, so tickets are committed in order.
-    committed_through_ = batch.back().ticket;
+    committed_through_ = last_ticket;
     ++stats_.batches;
-    stats_.committed += batch.size();
+    stats_.committed += batch.size();  // what commit left in the batch: what it stored
+    stats_.dropped += taken - batch.size();
     room_cv_.notify_all();
   }
 }

@@ -38,7 +38,8 @@ struct EventWriterStats {
   std::uint64_t appended = 0;   // Append calls
   std::uint64_t coalesced = 0;  // progress events merged into a queued one
   std::uint64_t batches = 0;    // commits
-  std::uint64_t committed = 0;  // events handed to commit
+  std::uint64_t committed = 0;  // events commit stored
+  std::uint64_t dropped = 0;    // events commit could not store (and took out of its batch)
   size_t queued = 0;            // now
   size_t max_queued = 0;        // the most ever queued at once
   double waited_s = 0;          // producers' total time waiting for room
@@ -53,7 +54,9 @@ class EventWriter {
     std::uint64_t ticket = 0;  // the order of appending, from 1
     size_t bytes = 0;          // serialized, counted against the bound
   };
-  // Writes one batch (in queue order); called on the writer's thread, one batch at a time.
+  // Writes one batch (in queue order); called on the writer's thread, one batch at a time. On
+  // return the batch holds what was stored: an item it could not store is taken out of it
+  // (counted as dropped), so that the figures never count a lost event as written.
   using Commit = std::function<void(std::vector<Item>* batch)>;
 
   explicit EventWriter(Commit commit, EventWriterOptions options = {});

@@ -781,6 +781,126 @@ TEST_F(JobsTest, AWearHistoryLargerThanOneMessageIsStreamedInChunks) {
   EXPECT_TRUE(std::filesystem::exists(dir_.path() / "fetched" / "profiles.svg"));
 }
 
+// The logical size of the daemon's database (pages in use or free, WAL included), in bytes.
+std::uint64_t DatabaseBytes(const std::filesystem::path& file) {
+  sqlite3* db = nullptr;
+  std::uint64_t bytes = 0;
+  if (sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_stmt* st = nullptr;
+    if (sqlite3_prepare_v2(db,
+                           "SELECT page_count * page_size FROM pragma_page_count, "
+                           "pragma_page_size",
+                           -1, &st, nullptr) == SQLITE_OK &&
+        sqlite3_step(st) == SQLITE_ROW) {
+      bytes = static_cast<std::uint64_t>(sqlite3_column_int64(st, 0));
+    }
+    sqlite3_finalize(st);
+  }
+  sqlite3_close(db);
+  return bytes;
+}
+
+// A full disk, made by a database quota (--max-database-bytes: SQLITE_FULL, as a full disk
+// gives). Job A fills it; job B, the same case, cannot be stored whole. Returns B's id once the
+// daemon reports the fault, with A's result; the daemon runs with `args` besides the quota.
+class FullDiskTest : public JobsTest {
+ protected:
+  std::string FillTheDisk(const std::vector<std::string>& args) {
+    v1::JobSpec spec = QuickstartSpec();
+    spec.set_simulated_time_s(3);
+    spec_ = spec;
+    const auto file = dir_.path() / "data" / "wheelwear.db";
+    const std::uint64_t empty = DatabaseBytes(file);
+    job_a_ = Submit(spec).job_id();
+    EXPECT_EQ(WatchAll(job_a_).back().state().state(), v1::JOB_STATE_SUCCEEDED);
+    result_a_ = ResultOf(job_a_);
+    EXPECT_EQ(daemon_->Stop(SIGTERM, std::chrono::seconds(10)), 0);
+    const std::uint64_t full = DatabaseBytes(file);
+    EXPECT_GT(full, empty + 100000) << "a job should take more than 100 kB";
+    std::vector<std::string> with_quota = args;
+    with_quota.insert(with_quota.end(),
+                      {"--max-database-bytes", std::to_string(full + (full - empty) / 2)});
+    Start(with_quota);
+    const std::string b = Submit(spec).job_id();
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (std::chrono::steady_clock::now() < deadline) {
+      const auto status = Cli({"status", "--json"});
+      if (status.exit_code == 0 &&
+          !nlohmann::json::parse(status.out).at("storage_fault").get<std::string>().empty()) {
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return b;
+  }
+  void FreeSpace() {
+    grpc::ClientContext context;
+    v1::DeleteJobRequest r;
+    r.set_job_id(job_a_);
+    v1::DeleteJobResponse response;
+    const grpc::Status s = stub_->DeleteJob(&context, r, &response);
+    ASSERT_TRUE(s.ok()) << s.error_message();
+  }
+  void ExpectEveryEventOnce(const std::vector<v1::JobEvent>& events) {
+    for (size_t i = 0; i < events.size(); ++i) EXPECT_EQ(events[i].seq(), i + 1);
+  }
+  v1::JobSpec spec_;
+  std::string job_a_;
+  v1::Result result_a_;
+};
+
+// Nothing acknowledged is dropped: the run waits behind its held events, status and health say
+// why, and once space is freed the job ends with every event once and the result of the same
+// case run without the fault.
+TEST_F(FullDiskTest, HoldsTheEventsUntilSpaceIsFreed) {
+  const std::string b = FillTheDisk({"--workers", "1"});
+  const auto status = Cli({"status", "--json"});
+  ASSERT_EQ(status.exit_code, 0) << status.err;
+  const auto s = nlohmann::json::parse(status.out);
+  EXPECT_THAT(s.at("storage_fault").get<std::string>(), HasSubstr("full"));
+  const auto text = Cli({"status"});
+  EXPECT_THAT(text.out, HasSubstr("STORAGE FULL for "));
+  const auto health = Cli({"health"});
+  EXPECT_EQ(health.exit_code, 3);
+  EXPECT_EQ(health.out, "NOT_SERVING\n");
+  // Still running, paused behind its writes, however long the fault lasts.
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  grpc::ClientContext get;
+  v1::GetJobRequest request;
+  request.set_job_id(b);
+  v1::Job job;
+  ASSERT_TRUE(stub_->GetJob(&get, request, &job).ok());
+  EXPECT_EQ(job.state(), v1::JOB_STATE_RUNNING);
+  EXPECT_THAT(Slurp(daemon_->log_path()), HasSubstr("storage full: "));
+
+  FreeSpace();
+  const auto events = WatchAll(b);
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().state().state(), v1::JOB_STATE_SUCCEEDED);
+  ExpectEveryEventOnce(events);
+  EXPECT_EQ(ResultOf(b).SerializeAsString(), result_a_.SerializeAsString());
+  const auto after = nlohmann::json::parse(Cli({"status", "--json"}).out);
+  EXPECT_EQ(after.at("storage_fault"), "");
+  EXPECT_EQ(after.at("writer").at("dropped"), 0);
+  EXPECT_EQ(Cli({"health"}).out, "SERVING\n");
+}
+
+// A fault that outlasts --storage-full-timeout-s fails the job with the reason (stored once
+// there is room for it); its run stops instead of waiting for ever.
+TEST_F(FullDiskTest, FailsTheJobWithTheReasonAfterTheTimeout) {
+  const std::string b = FillTheDisk({"--workers", "1", "--storage-full-timeout-s", "1"});
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  EXPECT_THAT(Slurp(daemon_->log_path()), HasSubstr("failing it: storage full for more than 1 s"));
+  FreeSpace();
+  const auto events = WatchAll(b);
+  ASSERT_FALSE(events.empty());
+  ASSERT_TRUE(events.back().has_state());
+  EXPECT_EQ(events.back().state().state(), v1::JOB_STATE_FAILED);
+  EXPECT_THAT(events.back().state().reason(), HasSubstr("storage full for more than 1 s"));
+  ExpectEveryEventOnce(events);
+  EXPECT_EQ(Cli({"health"}).out, "SERVING\n");
+}
+
 // `wheelwear watch` outlives a restart of the daemon: the stream drops, the CLI retries with a
 // growing pause for up to --timeout, resumes from the last seq it saw and prints every event
 // once, in order, to the end.
