@@ -4,6 +4,10 @@ target_compile_options(wheelwear_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
   -Woverloaded-virtual -Wconversion -Wsign-conversion -Wdouble-promotion
   -Wformat=2 -Wimplicit-fallthrough)
+# Clang checks the locking annotated with base/thread_annotations.h (GUARDED_BY, REQUIRES).
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  target_compile_options(wheelwear_warnings INTERFACE -Wthread-safety)
+endif()
 if(WHEELWEAR_WERROR)
   target_compile_options(wheelwear_warnings INTERFACE -Werror)
 endif()

@@ -177,15 +177,6 @@ void WithoutInlinePoints(v1::Job* job) {
   }
 }
 
-// A snapshot event without its points (the event itself when it is no snapshot).
-std::shared_ptr<const v1::JobEvent> Light(const std::shared_ptr<const v1::JobEvent>& whole) {
-  if (!whole->has_snapshot()) return whole;
-  auto light = std::make_shared<v1::JobEvent>(*whole);
-  light->mutable_snapshot()->clear_y_m();
-  light->mutable_snapshot()->clear_z_m();
-  return light;
-}
-
 }  // namespace
 
 JobManager::JobManager(storage::Database* db, const JobManagerOptions& options,
@@ -279,7 +270,7 @@ void JobManager::Shutdown() {
     ++interrupts_;
   }
   work_cv_.notify_all();
-  event_cv_.notify_all();
+  hub_.Close();
   for (auto& t : workers_) t.join();
   workers_.clear();
   // The events interrupted runs made are written, so that their replays skip them.
@@ -376,51 +367,30 @@ storage::Status JobManager::Emit(const std::string& job_id, v1::JobEvent event) 
     return storage::Status::Error(s.code(), "job " + job_id + ": " + s.message());
   }
   if (db_->in_transaction()) {
-    uncommitted_.emplace_back(job_id, std::move(event));
+    hub_.Stage(job_id, std::move(event));  // published at the commit
   } else {
-    Remember(job_id, std::move(event));
-    event_cv_.notify_all();
+    hub_.Add(job_id, std::move(event));
   }
   return storage::Status::Ok();
 }
 
-void JobManager::Remember(const std::string& job_id, v1::JobEvent event) {
-  if (event.has_state() && Terminal(event.state().state())) {
-    recent_.erase(job_id);  // an ended job's events are read from storage
-    return;
-  }
-  Recent& r = recent_[job_id];
-  r.bytes += event.ByteSizeLong();
-  r.events.emplace_back(std::make_shared<const v1::JobEvent>(std::move(event)), nullptr);
-  while (r.events.size() > kRecentEvents || (r.bytes > kRecentBytes && r.events.size() > 1)) {
-    r.bytes -= r.events.front().first->ByteSizeLong();
-    r.events.pop_front();
-  }
-}
-
 void JobManager::Publish(bool committed) {
-  if (uncommitted_.empty()) return;
-  for (auto& [id, e] : uncommitted_) {
-    if (committed && e.has_state()) {
-      // Stored: logged once, and an end counted in the throughput.
-      const v1::JobState state = e.state().state();
-      spdlog::info("job {} {}{}", id, storage::JobStateName(state),
-                   e.state().reason().empty() ? "" : ": " + e.state().reason());
-      v1::Job job;
-      if (Terminal(state) && storage::JobStore(db_).Get(id, &job).ok()) {
-        ended_.emplace_back(std::chrono::steady_clock::now(),
-                            job.progress() * job.spec().simulated_time_s());
-      }
-    }
-    if (committed) {
-      Remember(id, std::move(e));
-    } else {
-      recent_.erase(id);
+  for (const auto& [id, e] : hub_.Publish(committed)) {
+    if (!committed) {
       storage::EventLog(db_).LastSeq(id, &last_seq_[id]);
+      continue;
+    }
+    if (!e->has_state()) continue;
+    // Stored: logged once, and an end counted in the throughput.
+    const v1::JobState state = e->state().state();
+    spdlog::info("job {} {}{}", id, storage::JobStateName(state),
+                 e->state().reason().empty() ? "" : ": " + e->state().reason());
+    v1::Job job;
+    if (Terminal(state) && storage::JobStore(db_).Get(id, &job).ok()) {
+      ended_.emplace_back(std::chrono::steady_clock::now(),
+                          job.progress() * job.spec().simulated_time_s());
     }
   }
-  uncommitted_.clear();
-  event_cv_.notify_all();
 }
 
 bool JobManager::StoredCheckpoint(const std::string& job_id, v1::EngineCheckpoint* cp) {
@@ -851,48 +821,36 @@ grpc::Status JobManager::TimeHistory(const std::string& job_id,
 grpc::Status JobManager::Events(const std::string& job_id, std::uint64_t after,
                                 std::chrono::milliseconds wait, bool light,
                                 std::vector<EventPtr>* events, bool* ended) {
-  std::unique_lock lock(mu_);
+  constexpr size_t kMaxEvents = 500;
   *ended = false;
   const auto deadline = std::chrono::steady_clock::now() + wait;
-  for (bool first = true;; first = false) {
-    // Woken by another job's event: nothing to read for this one.
-    const auto known = last_seq_.find(job_id);
-    if (!first && known != last_seq_.end() && known->second <= after) {
-      if (stopping_ || event_cv_.wait_until(lock, deadline) == std::cv_status::timeout) {
-        return grpc::Status::OK;
-      }
-      continue;
-    }
-    // Recent events from memory when they reach back far enough, else from storage.
-    if (const auto r = recent_.find(job_id); r != recent_.end() && !r->second.events.empty() &&
-                                             r->second.events.front().first->seq() <= after + 1) {
-      for (auto& [whole, thin] : r->second.events) {
-        if (whole->seq() <= after || events->size() >= 500) continue;
-        if (light && thin == nullptr) thin = Light(whole);  // once, for every light watcher
-        events->push_back(light ? thin : whole);
-      }
-      if (!events->empty()) return grpc::Status::OK;
-    } else {
+  while (true) {
+    // Recent events from memory when they reach back far enough, else from storage (without
+    // the manager's lock: the reader connection sees every committed event, and the hub
+    // publishes only committed ones).
+    if (!hub_.Recent(job_id, after, light, kMaxEvents, events)) {
+      v1::Job job;
       std::vector<v1::JobEvent> stored;
-      if (storage::Status s = storage::EventLog(db_).ReadAfter(job_id, after, 500, &stored);
-          !s.ok()) {
-        return ToGrpc(s);
+      {
+        const Reading reading(this);
+        // The job first: when it had ended then, every event of it is stored by now.
+        if (storage::Status s = storage::JobStore(reading.db()).Get(job_id, &job); !s.ok()) {
+          return ToGrpc(s);
+        }
+        if (storage::Status s =
+                storage::EventLog(reading.db()).ReadAfter(job_id, after, kMaxEvents, &stored);
+            !s.ok()) {
+          return ToGrpc(s);
+        }
       }
       for (auto& e : stored) {
         auto whole = std::make_shared<const v1::JobEvent>(std::move(e));
-        events->push_back(light ? Light(whole) : whole);
+        events->push_back(light ? EventHub::Light(whole) : whole);
       }
+      if (events->empty() && Terminal(job.state())) *ended = true;
     }
-    if (!events->empty()) return grpc::Status::OK;
-    v1::Job job;
-    if (storage::Status s = storage::JobStore(db_).Get(job_id, &job); !s.ok()) return ToGrpc(s);
-    if (Terminal(job.state())) {
-      *ended = true;
-      return grpc::Status::OK;
-    }
-    if (stopping_ || event_cv_.wait_until(lock, deadline) == std::cv_status::timeout) {
-      return grpc::Status::OK;
-    }
+    if (!events->empty() || *ended) return grpc::Status::OK;
+    if (!hub_.WaitNewer(job_id, after, deadline)) return grpc::Status::OK;
   }
 }
 
@@ -906,7 +864,7 @@ grpc::Status JobManager::Delete(const std::string& job_id) {
                                                        "; cancel it before deleting it"};
   }
   last_seq_.erase(job_id);
-  recent_.erase(job_id);
+  hub_.Forget(job_id);
   return ToGrpc(storage::JobStore(db_).Delete(job_id));
 }
 

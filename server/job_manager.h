@@ -22,6 +22,7 @@
 #include <grpcpp/support/status.h>
 
 #include "jobspec/jobspec.h"
+#include "server/event_hub.h"
 #include "server/slurm.h"
 #include "storage/database.h"
 #include "storage/event_writer.h"
@@ -86,7 +87,7 @@ class JobManager {
   // Events after `after_seq`, waiting up to `wait` for some; `ended` when the job has ended and
   // every event of it has been returned. `light`: snapshots without their points.
   // The events are shared, not copied: a watcher holds the lock only to take pointers.
-  using EventPtr = std::shared_ptr<const v1::JobEvent>;
+  using EventPtr = EventHub::EventPtr;
   grpc::Status Events(const std::string& job_id, std::uint64_t after_seq,
                       std::chrono::milliseconds wait, bool light, std::vector<EventPtr>* events,
                       bool* ended);
@@ -137,7 +138,6 @@ class JobManager {
   // After a transaction that emitted events: committed, they join the recent events; rolled
   // back, they are dropped and their jobs' sequence numbers read again from storage.
   void Publish(bool committed);
-  void Remember(const std::string& job_id, v1::JobEvent event);
   // Takes in one event of a running job, storing what it carries (progress, snapshot, result,
   // state), then emits it. Called with mu_ held.
   storage::Status Ingest(const std::string& job_id, const v1::JobEvent& event);
@@ -185,25 +185,13 @@ class JobManager {
   JobManagerOptions options_;
   std::mutex mu_;  // guards everything below and every use of db_
   std::condition_variable work_cv_;
-  std::condition_variable event_cv_;
   std::deque<std::string> queue_;
   std::set<std::string> cancel_requested_;
   // Counts cancellations and the shutdown, so that a run sees one without taking mu_.
   std::atomic<std::uint64_t> interrupts_{0};
   std::map<std::string, std::uint64_t> last_seq_;
-  // The most recent events of each job that has not ended, for watchers to read without the
-  // database (at most kRecentEvents events and kRecentBytes per job); older ones come from
-  // storage. Each is kept whole and, once a watcher asks for it so, without a snapshot's points
-  // (made once for every such watcher). Events join only once committed: those of an open
-  // transaction wait in uncommitted_ until Publish.
-  static constexpr size_t kRecentEvents = 1024;
-  static constexpr size_t kRecentBytes = 4 << 20;
-  struct Recent {
-    std::deque<std::pair<EventPtr, EventPtr>> events;  // whole, light (null until asked for)
-    size_t bytes = 0;
-  };
-  std::map<std::string, Recent> recent_;
-  std::vector<std::pair<std::string, v1::JobEvent>> uncommitted_;
+  // The recent events of running jobs and their watchers (its own lock).
+  EventHub hub_;
   // Interrupted local jobs to replay, with the number of their run's events already stored.
   std::map<std::string, std::uint64_t> replay_;
   bool stopping_ = false;

@@ -1,0 +1,123 @@
+#include "server/event_hub.h"
+
+#include <algorithm>
+
+namespace wheelwear::server {
+namespace {
+
+bool EndsItsJob(const v1::JobEvent& e) {
+  if (!e.has_state()) return false;
+  const v1::JobState s = e.state().state();
+  return s == v1::JOB_STATE_SUCCEEDED || s == v1::JOB_STATE_FAILED ||
+         s == v1::JOB_STATE_CANCELLED || s == v1::JOB_STATE_STOPPED;
+}
+
+}  // namespace
+
+EventHub::EventHub(Limits limits) : limits_(limits) {}
+
+EventHub::EventPtr EventHub::Light(const EventPtr& whole) {
+  if (!whole->has_snapshot()) return whole;
+  auto light = std::make_shared<v1::JobEvent>(*whole);
+  light->mutable_snapshot()->clear_y_m();
+  light->mutable_snapshot()->clear_z_m();
+  return light;
+}
+
+void EventHub::Stage(const std::string& job_id, v1::JobEvent event) {
+  base::MutexLock lock(&mu_);
+  staged_.emplace_back(job_id, std::move(event));
+}
+
+std::vector<std::pair<std::string, EventHub::EventPtr>> EventHub::Publish(bool committed) {
+  std::vector<std::pair<std::string, EventPtr>> published;
+  base::MutexLock lock(&mu_);
+  if (staged_.empty()) return published;
+  published.reserve(staged_.size());
+  for (auto& [id, e] : staged_) {
+    auto event = std::make_shared<const v1::JobEvent>(std::move(e));
+    if (committed) {
+      Remember(id, event);
+    } else {
+      recent_.erase(id);
+    }
+    published.emplace_back(std::move(id), std::move(event));
+  }
+  staged_.clear();
+  if (committed) published_.NotifyAll();
+  return published;
+}
+
+void EventHub::Add(const std::string& job_id, v1::JobEvent event) {
+  base::MutexLock lock(&mu_);
+  Remember(job_id, std::make_shared<const v1::JobEvent>(std::move(event)));
+  published_.NotifyAll();
+}
+
+void EventHub::Remember(const std::string& job_id, EventPtr event) {
+  std::uint64_t& latest = latest_[job_id];
+  latest = std::max(latest, event->seq());
+  if (EndsItsJob(*event)) {
+    recent_.erase(job_id);  // an ended job's events are read from storage
+    return;
+  }
+  RecentEvents& r = recent_[job_id];
+  r.bytes += event->ByteSizeLong();
+  r.events.emplace_back(std::move(event), nullptr);
+  while (r.events.size() > limits_.events_per_job ||
+         (r.bytes > limits_.bytes_per_job && r.events.size() > 1)) {
+    r.bytes -= r.events.front().first->ByteSizeLong();
+    r.events.pop_front();
+  }
+}
+
+bool EventHub::Recent(const std::string& job_id, std::uint64_t after_seq, bool light, size_t max,
+                      std::vector<EventPtr>* out) {
+  base::MutexLock lock(&mu_);
+  const auto r = recent_.find(job_id);
+  if (r == recent_.end() || r->second.events.empty() ||
+      r->second.events.front().first->seq() > after_seq + 1) {
+    return false;  // nothing in memory, or not reaching back far enough
+  }
+  for (auto& [whole, thin] : r->second.events) {
+    if (whole->seq() <= after_seq || out->size() >= max) continue;
+    if (light && thin == nullptr) thin = Light(whole);  // once, for every light watcher
+    out->push_back(light ? thin : whole);
+  }
+  return true;
+}
+
+bool EventHub::WaitNewer(const std::string& job_id, std::uint64_t after_seq,
+                         std::chrono::steady_clock::time_point deadline) {
+  base::MutexLock lock(&mu_);
+  while (true) {
+    const auto latest = latest_.find(job_id);
+    if (latest != latest_.end() && latest->second > after_seq) return true;
+    if (closed_ || !published_.WaitUntil(&lock, deadline)) return false;
+  }
+}
+
+std::uint64_t EventHub::LatestSeq(const std::string& job_id) {
+  base::MutexLock lock(&mu_);
+  const auto latest = latest_.find(job_id);
+  return latest != latest_.end() ? latest->second : 0;
+}
+
+void EventHub::Forget(const std::string& job_id) {
+  base::MutexLock lock(&mu_);
+  recent_.erase(job_id);
+  latest_.erase(job_id);
+}
+
+void EventHub::Close() {
+  base::MutexLock lock(&mu_);
+  closed_ = true;
+  published_.NotifyAll();
+}
+
+size_t EventHub::jobs_held() {
+  base::MutexLock lock(&mu_);
+  return recent_.size();
+}
+
+}  // namespace wheelwear::server
