@@ -107,7 +107,7 @@ void BM_IngestFromWorkers(benchmark::State& state) {
     return;
   }
   wheelwear::server::JobManagerOptions options;
-  options.executor = "slurm";
+  options.executor = wheelwear::server::ExecutorKind::kSlurm;
   wheelwear::server::JobManager jobs(db.get(), options);
   wheelwear::server::WheelwearService service(db->schema_version(),
                                               std::chrono::system_clock::now(), &jobs);

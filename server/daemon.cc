@@ -19,52 +19,15 @@
 
 namespace wheelwear::server {
 
-Daemon::Daemon() = default;
-Daemon::~Daemon() { Shutdown(); }
+namespace {
 
-bool Daemon::Start(const DaemonConfig& config, std::string* error) {
-  // One daemon per data dir: a second one would resume the jobs the first is running and write
-  // their events twice. Taken before the database is opened, and held until the daemon ends.
-  std::error_code mkdir_error;
-  std::filesystem::create_directories(config.data_dir, mkdir_error);
-  if (mkdir_error) {
-    *error = "--data-dir: cannot create data directory " + config.data_dir.string() + ": " +
-             mkdir_error.message();
-    return false;
-  }
-  std::string lock_error;
-  data_dir_lock_ = base::FileLock::TryAcquire(config.data_dir / kLockFileName, &lock_error);
-  if (data_dir_lock_ == nullptr) {
-    *error = "--data-dir " + config.data_dir.string() + ": in use by another wheelweard (" +
-             lock_error + ")";
-    return false;
-  }
-  const auto db_path = config.data_dir / storage::Database::kFileName;
-  if (storage::Status s = storage::Database::Open(db_path, &database_); !s.ok()) {
-    *error = s.message();
-    return false;
-  }
-  spdlog::info("database {} at schema version {}", db_path.string(), database_->schema_version());
-  if (config.max_database_bytes > 0) {
-    std::uint64_t in_force = 0;
-    if (storage::Status s = database_->SetMaxBytes(config.max_database_bytes, &in_force); !s.ok()) {
-      *error = "--max-database-bytes: " + s.message();
-      return false;
-    }
-    spdlog::info("database capped at {} bytes (--max-database-bytes {})", in_force,
-                 config.max_database_bytes);
-  }
-  // A second connection for the read-only calls: in WAL mode they do not wait for commits.
-  if (storage::Status s = storage::Database::Open(db_path, &reader_); !s.ok()) {
-    *error = s.message();
-    return false;
-  }
-
+// The options of the job lifecycle and its executor, from the daemon's.
+JobManagerOptions JobOptions(const DaemonConfig& config) {
   JobManagerOptions job_options;
   job_options.workers = config.workers > 0
                             ? config.workers
                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  job_options.executor = config.executor;
+  job_options.executor = ExecutorKindFromName(config.executor).value_or(ExecutorKind::kLocal);
   job_options.max_queue = config.max_queue;
   job_options.max_sweep_jobs = config.max_sweep_jobs;
   job_options.max_profile_points = config.max_profile_points;
@@ -84,8 +47,13 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
   }
   job_options.slurm.work_dir = std::filesystem::absolute(job_options.slurm.work_dir);
   if (job_options.slurm.worker_tls_ca.empty()) job_options.slurm.worker_tls_ca = config.tls_cert;
+  return job_options;
+}
 
-  // Security, before anything listens: a setting that cannot be read stops the start.
+// Tokens and credentials, before anything listens: a setting that cannot be read stops the
+// start, and so does an open API beyond loopback.
+bool Security(const DaemonConfig& config, std::vector<std::string>* tokens_out,
+              std::shared_ptr<grpc::ServerCredentials>* credentials_out, std::string* error) {
   std::vector<std::string> tokens;
   if (!config.auth_token_file.empty() &&
       !LoadTokenFile(config.auth_token_file.string(), &tokens, error)) {
@@ -127,6 +95,62 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
     *error = "--tls-client-ca: needs --tls-cert and --tls-key";
     return false;
   }
+  *tokens_out = std::move(tokens);
+  *credentials_out = std::move(credentials);
+  return true;
+}
+
+}  // namespace
+
+Daemon::Daemon() = default;
+Daemon::~Daemon() { Shutdown(); }
+
+bool Daemon::OpenStorage(const DaemonConfig& config, std::string* error) {
+  // One daemon per data dir: a second one would resume the jobs the first is running and write
+  // their events twice. Taken before the database is opened, and held until the daemon ends.
+  std::error_code mkdir_error;
+  std::filesystem::create_directories(config.data_dir, mkdir_error);
+  if (mkdir_error) {
+    *error = "--data-dir: cannot create data directory " + config.data_dir.string() + ": " +
+             mkdir_error.message();
+    return false;
+  }
+  std::string lock_error;
+  data_dir_lock_ = base::FileLock::TryAcquire(config.data_dir / kLockFileName, &lock_error);
+  if (data_dir_lock_ == nullptr) {
+    *error = "--data-dir " + config.data_dir.string() + ": in use by another wheelweard (" +
+             lock_error + ")";
+    return false;
+  }
+  const auto db_path = config.data_dir / storage::Database::kFileName;
+  if (storage::Status s = storage::Database::Open(db_path, &database_); !s.ok()) {
+    *error = s.message();
+    return false;
+  }
+  spdlog::info("database {} at schema version {}", db_path.string(), database_->schema_version());
+  if (config.max_database_bytes > 0) {
+    std::uint64_t in_force = 0;
+    if (storage::Status s = database_->SetMaxBytes(config.max_database_bytes, &in_force); !s.ok()) {
+      *error = "--max-database-bytes: " + s.message();
+      return false;
+    }
+    spdlog::info("database capped at {} bytes (--max-database-bytes {})", in_force,
+                 config.max_database_bytes);
+  }
+  // A second connection for the read-only calls: in WAL mode they do not wait for commits.
+  if (storage::Status s = storage::Database::Open(db_path, &reader_); !s.ok()) {
+    *error = s.message();
+    return false;
+  }
+  return true;
+}
+
+bool Daemon::Start(const DaemonConfig& config, std::string* error) {
+  if (!OpenStorage(config, error)) return false;
+  const JobManagerOptions job_options = JobOptions(config);
+  std::vector<std::string> tokens;
+  std::shared_ptr<grpc::ServerCredentials> credentials;
+  if (!Security(config, &tokens, &credentials, error)) return false;
 
   jobs_ = std::make_unique<JobManager>(database_.get(), job_options, reader_.get());
   service_ = std::make_unique<WheelwearService>(

@@ -43,6 +43,9 @@ class Daemon {
   void Shutdown();
 
  private:
+  // The data dir's lock, then the database and its reader connection.
+  bool OpenStorage(const DaemonConfig& config, std::string* error);
+
   std::unique_ptr<base::FileLock> data_dir_lock_;
   std::unique_ptr<storage::Database> database_;
   std::unique_ptr<storage::Database> reader_;  // for the read-only calls

@@ -23,6 +23,7 @@
 
 #include "jobspec/jobspec.h"
 #include "server/event_hub.h"
+#include "server/executor.h"
 #include "server/slurm.h"
 #include "storage/database.h"
 #include "storage/event_writer.h"
@@ -39,8 +40,8 @@ struct JobManagerOptions {
   size_t max_profile_points = 20000;    // in an upload or an inline profile
   double max_simulated_time_s = 3600;   // of one job
   size_t max_message_bytes = 16 << 20;  // enforced by the gRPC server; reported here
-  // "local": the pool of `workers` threads; "slurm": every job goes to Slurm as an array task.
-  std::string executor = "local";
+  // kLocal: the pool of `workers` threads; kSlurm: every job goes to Slurm as an array task.
+  ExecutorKind executor = ExecutorKind::kLocal;
   SlurmOptions slurm;
   std::chrono::milliseconds slurm_poll_interval{1000};
   // Runs of a job on Slurm at most: a worker that dies (node failure, killed, time limit) is
@@ -56,7 +57,11 @@ struct JobManagerOptions {
   std::chrono::milliseconds storage_full_timeout{600000};
 };
 
-class JobManager {
+// The job lifecycle: the queue, the states and their transitions, replay and resume after a
+// restart, storage, and the reads the API serves. The events go to watchers through the
+// EventHub; jobs run in the Executor chosen at start, which reaches the lifecycle through the
+// JobHost and LockedJobs faces (executor.h).
+class JobManager final : private JobHost, private LockedJobs {
  public:
   // `reader`, when given, is a second connection to the same database for the read-only calls
   // (jobs, results, histories, profiles): in WAL mode they then wait neither for the writer's
@@ -124,25 +129,41 @@ class JobManager {
   size_t max_message_bytes() const { return options_.max_message_bytes; }
 
  private:
-  bool UsesSlurm() const { return options_.executor == "slurm"; }
-  void Work();
-  void RunLocal(const std::string& job_id);
-  // The Slurm executor's loop: submit queued jobs, follow them, settle those whose worker died.
-  void Dispatch();
-  void SubmitToSlurm(std::vector<std::string> job_ids);
-  void ReconcileWithSlurm();
+  // JobHost (executor.h).
+  std::optional<std::string> NextQueued() override;
+  std::vector<std::string> TakeQueued(std::chrono::milliseconds wait) override;
+  void WakeExecutor() override;
+  bool stopping() override;
+  std::optional<LocalRun> BeginLocalRun(const std::string& id) override;
+  bool MayGoOn(const std::string& id, LocalRun* run) override;
+  void Append(const std::string& id, v1::JobEvent event) override;
+  void SaveCheckpoint(const std::string& id, v1::EngineCheckpoint checkpoint) override;
+  void EndLocalRun(const std::string& id, const LocalRun& run,
+                   const JobRunOutcome& outcome) override;
+  std::chrono::milliseconds checkpoint_interval() const override {
+    return options_.checkpoint_interval;
+  }
+  void Locked(const std::function<void(LockedJobs&)>& body) override;
+  // LockedJobs (executor.h), called with mu_ held; ChangeState, IngestLocked, Publish,
+  // StoredRunEvents and StoredCheckpoint are below.
+  storage::Database* db() override { return db_; }
+  std::uint64_t LastSeq(const std::string& id) override;
+  bool CancelRequested(const std::string& id) override;
+  void StorageFull(const std::string& message) override { NoteStorageFull(message); }
+  void StorageWritable() override;
+
   // Writes a batch of local runs' events in one transaction (the writer's commit).
   void Write(std::vector<storage::EventWriter::Item>* batch);
   // Appends one event of a job (its seq assigned here) and wakes the watchers.
   storage::Status Emit(const std::string& job_id, v1::JobEvent event);
   // After a transaction that emitted events: committed, they join the recent events; rolled
   // back, they are dropped and their jobs' sequence numbers read again from storage.
-  void Publish(bool committed);
+  void Publish(bool committed) override;
   // Takes in one event of a running job, storing what it carries (progress, snapshot, result,
   // state), then emits it. Called with mu_ held.
   storage::Status Ingest(const std::string& job_id, const v1::JobEvent& event);
   // The same, inside the caller's transaction.
-  storage::Status IngestLocked(const std::string& job_id, const v1::JobEvent& event);
+  storage::Status IngestLocked(const std::string& job_id, const v1::JobEvent& event) override;
   // A full disk: noted (status, health, the log once per 30 s) and cleared at the next commit.
   // Called with mu_ held.
   void NoteStorageFull(const std::string& message);
@@ -152,16 +173,13 @@ class JobManager {
   void FailForStorage(const std::vector<storage::EventWriter::Item>& batch);
   // The last run_index of a job's stored progress, snapshot and history events: what a replay
   // skips.
-  std::uint64_t StoredRunEvents(const std::string& job_id);
+  std::uint64_t StoredRunEvents(const std::string& job_id) override;
   // The job's stored checkpoint, if it has a readable one. Called with mu_ held.
-  bool StoredCheckpoint(const std::string& job_id, v1::EngineCheckpoint* cp);
+  bool StoredCheckpoint(const std::string& job_id, v1::EngineCheckpoint* cp) override;
   // Moves a job to `state` with `reason` (a state event, ingested). Called with mu_ held.
-  void ChangeState(const std::string& job_id, v1::JobState state, const std::string& reason);
+  void ChangeState(const std::string& job_id, v1::JobState state,
+                   const std::string& reason) override;
   grpc::Status GetSweepLocked(const std::string& sweep_id, v1::Sweep* sweep);
-  // The token check of the worker protocol. Called with mu_ held.
-  grpc::Status Authorize(const std::string& job_id, const std::string& token,
-                         storage::ExecutorJob* record);
-  bool Terminal(v1::JobState state) const;
   // The daemon's own limits on a spec (beyond its validity): INVALID_ARGUMENT naming the field.
   grpc::Status CheckLimits(const v1::JobSpec& spec, const std::string& field) const;
 
@@ -195,13 +213,9 @@ class JobManager {
   // Interrupted local jobs to replay, with the number of their run's events already stored.
   std::map<std::string, std::uint64_t> replay_;
   bool stopping_ = false;
-  std::vector<std::thread> workers_;
-  // Slurm executor: jobs handed over and not ended, and when each was first seen ended in Slurm
-  // while not ended here (its worker died before reporting the end).
-  std::unique_ptr<Slurm> slurm_;  // made by Start, with the workers' address
-  std::set<std::string> handed_;
-  std::map<std::string, int> retry_;  // jobs to hand over again, with their next attempt
-  std::map<std::string, std::chrono::steady_clock::time_point> ended_in_slurm_;
+  bool started_executor_ = false;
+  // Where jobs run (made first, stopped by Shutdown before the writer).
+  std::unique_ptr<Executor> executor_;
   // The database cannot be written for want of space: since when, and why.
   std::optional<std::string> storage_fault_;
   std::chrono::steady_clock::time_point storage_fault_since_;

@@ -122,6 +122,42 @@ std::function<bool()> CheckpointEvery(std::chrono::milliseconds interval, const 
   };
 }
 
+namespace {
+
+// The decimated time history, in chunks small enough for one message each.
+void SendHistory(const simulation::CaseResult& r, const std::function<bool(v1::JobEvent)>& sink) {
+  const size_t columns = r.history.columns.size();
+  const size_t rows_per_chunk =
+      std::max<size_t>(1, kHistoryChunkValues / std::max<size_t>(1, columns));
+  for (size_t row = 0; columns > 0 && row < r.history.rows(); row += rows_per_chunk) {
+    v1::JobEvent e;
+    auto* chunk = e.mutable_history();
+    for (const auto& name : r.history.columns) chunk->add_columns(name);
+    const size_t end = std::min(r.history.rows(), row + rows_per_chunk);
+    for (size_t i = row * columns; i < end * columns; ++i) chunk->add_values(r.history.values[i]);
+    // Sent whole even when the sink says stop (a shutdown): the run has ended, and its end
+    // follows the history.
+    sink(std::move(e));
+  }
+}
+
+// The result (unless cancelled) and the final state change.
+void EndEvents(const simulation::Case& c, const simulation::CaseResult& r, JobRunOutcome* out) {
+  if (!out->cancelled) {
+    v1::JobEvent e;
+    *e.mutable_result() = jobspec::ToResult(r, !c.dynamics_only);
+    out->final_events.push_back(std::move(e));
+  }
+  v1::JobEvent e;
+  e.mutable_state()->set_state(out->cancelled            ? v1::JOB_STATE_CANCELLED
+                               : r.status == "completed" ? v1::JOB_STATE_SUCCEEDED
+                                                         : v1::JOB_STATE_STOPPED);
+  e.mutable_state()->set_reason(out->cancelled ? "cancelled" : r.reason);
+  out->final_events.push_back(std::move(e));
+}
+
+}  // namespace
+
 JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& run_sink,
                      const JobCheckpoints& checkpoints) {
   const auto start = std::chrono::steady_clock::now();
@@ -186,30 +222,8 @@ JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& run_sink,
 
   JobRunOutcome out;
   out.cancelled = stopped_by_sink || r.reason == "cancelled";
-  // The decimated time history, in chunks small enough for one message each.
-  const size_t columns = r.history.columns.size();
-  const size_t rows_per_chunk =
-      std::max<size_t>(1, kHistoryChunkValues / std::max<size_t>(1, columns));
-  for (size_t row = 0; !out.cancelled && columns > 0 && row < r.history.rows();
-       row += rows_per_chunk) {
-    v1::JobEvent e;
-    auto* chunk = e.mutable_history();
-    for (const auto& name : r.history.columns) chunk->add_columns(name);
-    const size_t end = std::min(r.history.rows(), row + rows_per_chunk);
-    for (size_t i = row * columns; i < end * columns; ++i) chunk->add_values(r.history.values[i]);
-    sink(std::move(e));
-  }
-  if (!out.cancelled) {
-    v1::JobEvent e;
-    *e.mutable_result() = jobspec::ToResult(r, !c.dynamics_only);
-    out.final_events.push_back(std::move(e));
-  }
-  v1::JobEvent e;
-  e.mutable_state()->set_state(out.cancelled             ? v1::JOB_STATE_CANCELLED
-                               : r.status == "completed" ? v1::JOB_STATE_SUCCEEDED
-                                                         : v1::JOB_STATE_STOPPED);
-  e.mutable_state()->set_reason(out.cancelled ? "cancelled" : r.reason);
-  out.final_events.push_back(std::move(e));
+  if (!out.cancelled) SendHistory(r, sink);
+  EndEvents(c, r, &out);
   return out;
 }
 

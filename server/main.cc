@@ -14,14 +14,11 @@
 #include "server/worker.h"
 #include "wheelwear/version.h"
 
-int main(int argc, char** argv) {
-  wheelwear::server::DaemonConfig config;
-  config.listen_address = "127.0.0.1:" + std::to_string(wheelwear::kDefaultPort);
+namespace {
 
-  CLI::App app{
-      "wheelweard: the wheelwear daemon (gRPC API wheelwear.v1 with health and reflection)",
-      "wheelweard"};
-  app.set_version_flag("--version", std::string("wheelweard ") + wheelwear::kVersion);
+// The daemon's own options (docs/operations.md).
+void AddDaemonOptions(CLI::App& app, wheelwear::server::DaemonConfig* out) {
+  wheelwear::server::DaemonConfig& config = *out;
   app.add_option("--listen", config.listen_address,
                  "host:port to listen on; port 0 picks a free one. Listens on loopback unless told "
                  "otherwise")
@@ -40,6 +37,13 @@ int main(int argc, char** argv) {
                  "PATH and SLURM_CONF)")
       ->check(CLI::IsMember({"local", "slurm"}))
       ->capture_default_str();
+}
+
+// Where the Slurm executor sends jobs (deploy/slurm/README.md).
+void AddSlurmOptions(CLI::App& app, wheelwear::server::DaemonConfig* out,
+                     std::string* extra_sbatch_out) {
+  wheelwear::server::DaemonConfig& config = *out;
+  std::string& extra_sbatch = *extra_sbatch_out;
   app.add_option("--slurm-partition", config.slurm.partition,
                  "sbatch --partition; default: the "
                  "cluster's");
@@ -48,7 +52,6 @@ int main(int argc, char** argv) {
   app.add_option("--slurm-cpus", config.slurm.cpus_per_task, "sbatch --cpus-per-task")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
-  std::string extra_sbatch;
   app.add_option("--slurm-sbatch-args", extra_sbatch,
                  "more sbatch options, separated by spaces (e.g. \"--qos=low --mem=2G\")");
   app.add_option("--slurm-max-attempts", config.slurm_max_attempts,
@@ -63,7 +66,11 @@ int main(int argc, char** argv) {
   app.add_option("--slurm-dir", config.slurm.work_dir,
                  "folder of batch scripts and worker logs (shared with the nodes if they write "
                  "logs there); default: DATA_DIR/slurm");
+}
 
+// The limits, each refused with its flag named (docs/operations.md).
+void AddLimitOptions(CLI::App& app, wheelwear::server::DaemonConfig* out) {
+  wheelwear::server::DaemonConfig& config = *out;
   app.add_option("--max-queue", config.max_queue,
                  "jobs waiting at most (RESOURCE_EXHAUSTED beyond)")
       ->check(CLI::Range(1, 1000000))
@@ -102,6 +109,11 @@ int main(int argc, char** argv) {
                  "size of one gRPC message at most, in bytes")
       ->check(CLI::Range(65536, 1 << 30))
       ->capture_default_str();
+}
+
+// TLS and tokens (docs/operations.md, "Security").
+void AddSecurityOptions(CLI::App& app, wheelwear::server::DaemonConfig* out) {
+  wheelwear::server::DaemonConfig& config = *out;
   app.add_option("--tls-cert", config.tls_cert, "serve TLS with this certificate chain (PEM)")
       ->check(CLI::ExistingFile);
   app.add_option("--tls-key", config.tls_key, "the private key of --tls-cert (PEM)")
@@ -118,14 +130,18 @@ int main(int argc, char** argv) {
                "the port can submit, read and delete jobs");
   app.add_option("--slurm-worker-tls-ca", config.slurm.worker_tls_ca,
                  "the CA the workers trust when the daemon talks TLS; default: --tls-cert");
+}
 
-  wheelwear::server::WorkerOptions worker;
+// `wheelweard worker`: what the Slurm executor starts on a compute node.
+CLI::App* AddWorkerCommand(CLI::App& app, wheelwear::server::WorkerOptions* out,
+                           double* checkpoint_s_out) {
+  wheelwear::server::WorkerOptions& worker = *out;
+  double& worker_checkpoint_s = *checkpoint_s_out;
   CLI::App* worker_cmd = app.add_subcommand(
       "worker", "run one job for the daemon (started by the Slurm executor, not by hand)");
   worker_cmd->add_option("--server", worker.server_address, "the daemon's host:port")->required();
   worker_cmd->add_option("--job", worker.job_id, "the job to run")->required();
   worker_cmd->add_option("--tls-ca", worker.tls_ca, "talk TLS to the daemon, trusting this CA");
-  double worker_checkpoint_s = 10;
   worker_cmd
       ->add_option("--checkpoint-interval-s", worker_checkpoint_s,
                    "seconds of wall-clock time between the checkpoints sent to the daemon (0: at "
@@ -134,6 +150,27 @@ int main(int argc, char** argv) {
   worker_cmd->footer(
       "The job's token comes from WHEELWEAR_WORKER_TOKEN.\nExample:\n"
       "  WHEELWEAR_WORKER_TOKEN=... wheelweard worker --server 10.0.0.5:50651 --job j-0123");
+  return worker_cmd;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  wheelwear::server::DaemonConfig config;
+  config.listen_address = "127.0.0.1:" + std::to_string(wheelwear::kDefaultPort);
+
+  CLI::App app{
+      "wheelweard: the wheelwear daemon (gRPC API wheelwear.v1 with health and reflection)",
+      "wheelweard"};
+  app.set_version_flag("--version", std::string("wheelweard ") + wheelwear::kVersion);
+  std::string extra_sbatch;
+  AddDaemonOptions(app, &config);
+  AddSlurmOptions(app, &config, &extra_sbatch);
+  AddLimitOptions(app, &config);
+  AddSecurityOptions(app, &config);
+  wheelwear::server::WorkerOptions worker;
+  double worker_checkpoint_s = 10;
+  CLI::App* worker_cmd = AddWorkerCommand(app, &worker, &worker_checkpoint_s);
   app.footer(
       "Example:\n  wheelweard --listen 127.0.0.1:50651 --data-dir ./var\n"
       "  wheelweard --executor slurm --slurm-partition batch --slurm-time-limit 30:00");

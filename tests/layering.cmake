@@ -1,22 +1,35 @@
-# Fails when a file under sim/ includes a header of the service layers, or storage/ includes gRPC.
-file(GLOB_RECURSE sim_files ${ROOT}/sim/*.h ${ROOT}/sim/*.cc)
+# The direction of dependencies, folder by folder: base <- sim <- jobspec <- storage, server,
+# client; sim/ includes no service layer, storage/ no gRPC, server/ and client/ not each other.
 set(bad "")
-foreach(f ${sim_files})
-  file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"](grpc|grpcpp|google/protobuf|sqlite3|wheelwear/v1|storage/|server/|client/)")
-  if(lines)
-    list(APPEND bad "${f}: ${lines}")
-  endif()
-endforeach()
-file(GLOB_RECURSE storage_files ${ROOT}/storage/*.h ${ROOT}/storage/*.cc)
-foreach(f ${storage_files})
-  file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"](grpc|grpcpp|server/|client/)")
-  if(lines)
-    list(APPEND bad "${f}: ${lines}")
-  endif()
-endforeach()
+set(include "^[ \t]*#[ \t]*include[ \t]*[<\"]")
+
+# Every file under `folder` including a header that matches `forbidden` is a violation.
+function(forbid folder forbidden)
+  file(GLOB_RECURSE files ${ROOT}/${folder}/*.h ${ROOT}/${folder}/*.cc)
+  foreach(f ${files})
+    file(STRINGS ${f} lines REGEX "${include}(${forbidden})")
+    if(lines)
+      list(APPEND bad "${f}: ${lines}")
+    endif()
+  endforeach()
+  set(bad "${bad}" PARENT_SCOPE)
+endfunction()
+
+# base/ is below everything.
+forbid(base "sim/|jobspec/|storage/|server/|client/")
+# The physics knows nothing of the API, storage or the service.
+forbid(sim "grpc|grpcpp|google/protobuf|sqlite3|wheelwear/v1|jobspec/|storage/|server/|client/")
+# jobspec/ (the API's conversions to the physics) knows neither the service nor the CLI.
+forbid(jobspec "storage/|server/|client/")
+forbid(storage "grpc|grpcpp|server/|client/")
+# The daemon and the CLI are siblings; the CLI reaches storage only through the daemon.
+forbid(server "client/")
+forbid(client "server/|storage/")
+
 if(bad)
   string(REPLACE ";" "\n" bad "${bad}")
   message(FATAL_ERROR "layering violated:\n${bad}")
 endif()
+file(GLOB_RECURSE sim_files ${ROOT}/sim/*.h ${ROOT}/sim/*.cc)
 list(LENGTH sim_files n)
 message(STATUS "layering ok: ${n} files under sim/")

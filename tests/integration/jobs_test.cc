@@ -814,7 +814,8 @@ class FullDiskTest : public JobsTest {
     job_a_ = Submit(spec).job_id();
     EXPECT_EQ(WatchAll(job_a_).back().state().state(), v1::JOB_STATE_SUCCEEDED);
     result_a_ = ResultOf(job_a_);
-    EXPECT_EQ(daemon_->Stop(SIGTERM, std::chrono::seconds(10)), 0);
+    // Generous: closing checkpoints the WAL job A wrote, slow when other tests load the disk.
+    EXPECT_EQ(daemon_->Stop(SIGTERM, std::chrono::seconds(30)), 0) << Slurp(daemon_->log_path());
     const std::uint64_t full = DatabaseBytes(file);
     EXPECT_GT(full, empty + 100000) << "a job should take more than 100 kB";
     std::vector<std::string> with_quota = args;
