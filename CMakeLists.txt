@@ -12,6 +12,7 @@ endif()
 option(WHEELWEAR_BUILD_TESTS "Build the test suites" ON)
 option(WHEELWEAR_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 option(WHEELWEAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WHEELWEAR_TSAN "Build with ThreadSanitizer" OFF)
 # OFF by default: a compiler's false positive must never stop a user's build; the test script
 # and CI turn it on.
 option(WHEELWEAR_WERROR "Treat warnings in project code as errors" OFF)
@@ -37,6 +38,10 @@ add_library(wheelwear_version INTERFACE)
 target_include_directories(wheelwear_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
 
 # Sanitizers apply to everything we compile, so that the instrumented test binaries link.
+if(WHEELWEAR_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 if(WHEELWEAR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -106,9 +106,14 @@ void BM_IngestFromWorkers(benchmark::State& state) {
     state.SkipWithError("cannot open the database");
     return;
   }
+  std::unique_ptr<wheelwear::storage::Database> reader;
+  if (!wheelwear::storage::Database::Open(dir / "wheelwear.db", &reader).ok()) {
+    state.SkipWithError("cannot open the database twice");
+    return;
+  }
   wheelwear::server::JobManagerOptions options;
   options.executor = wheelwear::server::ExecutorKind::kSlurm;
-  wheelwear::server::JobManager jobs(db.get(), options);
+  wheelwear::server::JobManager jobs(db.get(), options, reader.get());
   wheelwear::server::WheelwearService service(db->schema_version(),
                                               std::chrono::system_clock::now(), &jobs);
   grpc::ServerBuilder builder;

@@ -257,7 +257,12 @@ v1::JobState Watch(const GlobalOptions& global, const std::string& job_id, bool 
     const grpc::Status status = reader->Finish();
     end_bar();
     if (status.ok()) return final_state;
-    if (status.error_code() != grpc::StatusCode::UNAVAILABLE) call.Fail(status);
+    // A daemon that stops ends its streams with UNAVAILABLE, or CANCELLED when the stop cuts
+    // the call short (the CLI never cancels a watch itself): both are drops to resume from.
+    if (status.error_code() != grpc::StatusCode::UNAVAILABLE &&
+        status.error_code() != grpc::StatusCode::CANCELLED) {
+      call.Fail(status);
+    }
     const auto now = std::chrono::steady_clock::now();
     if (pause == std::chrono::milliseconds(100)) give_up_at = now + call.timeout;  // a new drop
     if (now >= give_up_at) {

@@ -2,7 +2,7 @@
 add_library(wheelwear_server STATIC
   auth.cc contact_rpc.cc daemon.cc event_hub.cc executor.cc job_events.cc job_host.cc
   job_manager.cc job_reads.cc job_runner.cc local_executor.cc request_checks.cc service.cc
-  slurm.cc slurm_executor.cc sweep_expansion.cc worker.cc)
+  slurm.cc slurm_executor.cc sweep_expansion.cc watch_reactor.cc worker.cc)
 target_include_directories(wheelwear_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wheelwear_server
   PUBLIC wheelwear_proto wheelwear_storage wheelwear_sim wheelwear_jobspec wheelwear_version

@@ -11,7 +11,7 @@
 namespace wheelwear::server {
 
 // The token of the call's "authorization: Bearer <token>" metadata (the scheme in any case), or "".
-std::string BearerToken(const grpc::ServerContext& context);
+std::string BearerToken(const grpc::ServerContextBase& context);
 
 // Equality whose time does not depend on where the strings differ.
 bool SameToken(const std::string& a, const std::string& b);

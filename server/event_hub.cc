@@ -31,27 +31,85 @@ void EventHub::Stage(const std::string& job_id, v1::JobEvent event) {
 
 std::vector<std::pair<std::string, EventHub::EventPtr>> EventHub::Publish(bool committed) {
   std::vector<std::pair<std::string, EventPtr>> published;
-  base::MutexLock lock(&mu_);
-  if (staged_.empty()) return published;
-  published.reserve(staged_.size());
-  for (auto& [id, e] : staged_) {
-    auto event = std::make_shared<const v1::JobEvent>(std::move(e));
-    if (committed) {
-      Remember(id, event);
-    } else {
-      recent_.erase(id);
+  std::vector<std::function<void()>> due;
+  {
+    base::MutexLock lock(&mu_);
+    if (staged_.empty()) return published;
+    published.reserve(staged_.size());
+    std::vector<std::string> jobs;
+    for (auto& [id, e] : staged_) {
+      auto event = std::make_shared<const v1::JobEvent>(std::move(e));
+      if (committed) {
+        Remember(id, event);
+        jobs.push_back(id);
+      } else {
+        recent_.erase(id);
+      }
+      published.emplace_back(std::move(id), std::move(event));
     }
-    published.emplace_back(std::move(id), std::move(event));
+    staged_.clear();
+    if (committed) {
+      published_.NotifyAll();
+      due = Due(jobs);
+    }
   }
-  staged_.clear();
-  if (committed) published_.NotifyAll();
+  for (auto& notify : due) notify();
   return published;
 }
 
 void EventHub::Add(const std::string& job_id, v1::JobEvent event) {
+  std::vector<std::function<void()>> due;
+  {
+    base::MutexLock lock(&mu_);
+    Remember(job_id, std::make_shared<const v1::JobEvent>(std::move(event)));
+    published_.NotifyAll();
+    due = Due({job_id});
+  }
+  for (auto& notify : due) notify();
+}
+
+std::vector<std::function<void()>> EventHub::Due(const std::vector<std::string>& job_ids) {
+  std::vector<std::function<void()>> due;
+  if (subscriptions_.empty()) return due;
+  for (auto it = subscriptions_.begin(); it != subscriptions_.end();) {
+    const auto latest = latest_.find(it->second.job_id);
+    const bool answered =
+        std::find(job_ids.begin(), job_ids.end(), it->second.job_id) != job_ids.end() &&
+        latest != latest_.end() && latest->second > it->second.after_seq;
+    if (answered) {
+      due.push_back(std::move(it->second.notify));
+      it = subscriptions_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  return due;
+}
+
+std::uint64_t EventHub::Subscribe(const std::string& job_id, std::uint64_t after_seq,
+                                  std::function<void()> notify) {
   base::MutexLock lock(&mu_);
-  Remember(job_id, std::make_shared<const v1::JobEvent>(std::move(event)));
-  published_.NotifyAll();
+  if (closed_) return 0;
+  const auto latest = latest_.find(job_id);
+  if (latest != latest_.end() && latest->second > after_seq) return 0;
+  const std::uint64_t id = next_subscription_++;
+  subscriptions_.emplace(id, Subscription{job_id, after_seq, std::move(notify)});
+  return id;
+}
+
+void EventHub::Unsubscribe(std::uint64_t id) {
+  base::MutexLock lock(&mu_);
+  subscriptions_.erase(id);
+}
+
+bool EventHub::closed() {
+  base::MutexLock lock(&mu_);
+  return closed_;
+}
+
+size_t EventHub::subscriptions() {
+  base::MutexLock lock(&mu_);
+  return subscriptions_.size();
 }
 
 void EventHub::Remember(const std::string& job_id, EventPtr event) {
@@ -110,9 +168,15 @@ void EventHub::Forget(const std::string& job_id) {
 }
 
 void EventHub::Close() {
-  base::MutexLock lock(&mu_);
-  closed_ = true;
-  published_.NotifyAll();
+  std::vector<std::function<void()>> due;
+  {
+    base::MutexLock lock(&mu_);
+    closed_ = true;
+    published_.NotifyAll();
+    for (auto& [id, sub] : subscriptions_) due.push_back(std::move(sub.notify));
+    subscriptions_.clear();
+  }
+  for (auto& notify : due) notify();
 }
 
 size_t EventHub::jobs_held() {

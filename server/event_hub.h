@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -51,6 +52,18 @@ class EventHub {
   // hub closes. True when there is such an event.
   bool WaitNewer(const std::string& job_id, std::uint64_t after_seq,
                  std::chrono::steady_clock::time_point deadline) TSA_EXCLUDES(mu_);
+  // A one-shot notification for watchers without a thread of their own (the callback API):
+  // `notify` is called, on the publishing thread and without the hub's lock, once an event of
+  // the job after `after_seq` is published, or at Close. Returns 0 without registering when
+  // such an event is published already (the caller reads it now) or the hub is closed (see
+  // closed()); else an id for Unsubscribe.
+  std::uint64_t Subscribe(const std::string& job_id, std::uint64_t after_seq,
+                          std::function<void()> notify) TSA_EXCLUDES(mu_);
+  // Drops a subscription not yet notified (a watcher that went away).
+  void Unsubscribe(std::uint64_t id) TSA_EXCLUDES(mu_);
+  bool closed() TSA_EXCLUDES(mu_);
+  size_t subscriptions() TSA_EXCLUDES(mu_);
+
   // The newest seq published of a job (0: none).
   std::uint64_t LatestSeq(const std::string& job_id) TSA_EXCLUDES(mu_);
   // A deleted job: nothing of it is kept.
@@ -70,6 +83,14 @@ class EventHub {
     size_t bytes = 0;
   };
   void Remember(const std::string& job_id, EventPtr event) TSA_REQUIRES(mu_);
+  // The subscriptions a publication of these jobs answers, taken out of the map.
+  std::vector<std::function<void()>> Due(const std::vector<std::string>& job_ids) TSA_REQUIRES(mu_);
+
+  struct Subscription {
+    std::string job_id;
+    std::uint64_t after_seq = 0;
+    std::function<void()> notify;
+  };
 
   const Limits limits_;
   base::Mutex mu_;
@@ -79,6 +100,8 @@ class EventHub {
   std::map<std::string, std::uint64_t> latest_ TSA_GUARDED_BY(mu_);
   std::vector<std::pair<std::string, v1::JobEvent>> staged_ TSA_GUARDED_BY(mu_);
   bool closed_ TSA_GUARDED_BY(mu_) = false;
+  std::map<std::uint64_t, Subscription> subscriptions_ TSA_GUARDED_BY(mu_);
+  std::uint64_t next_subscription_ TSA_GUARDED_BY(mu_) = 1;
 };
 
 }  // namespace wheelwear::server

@@ -83,9 +83,9 @@ void JobManager::Start(const std::string& daemon_address,
 
 JobManager::~JobManager() { Shutdown(); }
 
-JobManager::Reading::Reading(JobManager* m)
-    : lock_(m->reader_ != nullptr ? m->read_mu_ : m->mu_),
-      db_(m->reader_ != nullptr ? m->reader_ : m->db_) {}
+// Never the manager's own lock: a watcher woken on the writer's thread (which holds it) reads
+// through here.
+JobManager::Reading::Reading(JobManager* m) : lock_(m->read_mu_), db_(m->reader_) {}
 
 // Profiles by name: built-in ones first, then those uploaded to the database. Takes mu_ for the
 // database read only, so validating a spec (which smooths profiles) holds nobody up; callers must

@@ -63,11 +63,10 @@ struct JobManagerOptions {
 // JobHost and LockedJobs faces (executor.h).
 class JobManager final : private JobHost, private LockedJobs {
  public:
-  // `reader`, when given, is a second connection to the same database for the read-only calls
+  // `reader` is a second connection to the same database for the read-only calls
   // (jobs, results, histories, profiles): in WAL mode they then wait neither for the writer's
   // commits nor for the manager's mutex.
-  JobManager(storage::Database* db, const JobManagerOptions& options,
-             storage::Database* reader = nullptr);
+  JobManager(storage::Database* db, const JobManagerOptions& options, storage::Database* reader);
   ~JobManager();
   JobManager(const JobManager&) = delete;
   JobManager& operator=(const JobManager&) = delete;
@@ -124,6 +123,9 @@ class JobManager final : private JobHost, private LockedJobs {
   void Shutdown();
 
   grpc::Status Status(v1::ServerStatus* status);
+
+  // The recent events and their watchers (WatchJob's reactors subscribe to it).
+  EventHub* hub() { return &hub_; }
 
   // The size of one gRPC message at most (the server's limit, reported in words by the calls).
   size_t max_message_bytes() const { return options_.max_message_bytes; }

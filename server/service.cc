@@ -6,11 +6,12 @@
 
 #include "server/auth.h"
 #include "server/contact_rpc.h"
+#include "server/watch_reactor.h"
 #include "wheelwear/version.h"
 
 namespace wheelwear::server {
 
-grpc::Status WheelwearService::Authorize(const grpc::ServerContext& context) const {
+grpc::Status WheelwearService::Authorize(const grpc::ServerContextBase& context) const {
   if (api_tokens_.empty()) return grpc::Status::OK;
   const std::string token = BearerToken(context);
   bool ok = false;
@@ -98,27 +99,11 @@ grpc::Status WheelwearService::CancelJob(grpc::ServerContext* context,
 // Streams every stored event after `after_seq`, then live ones as they are persisted, and ends
 // once the job has ended and its last event was sent. A client that reconnects with the last seq
 // it saw misses nothing and sees nothing twice.
-grpc::Status WheelwearService::WatchJob(grpc::ServerContext* context,
-                                        const v1::WatchJobRequest* request,
-                                        grpc::ServerWriter<v1::JobEvent>* writer) {
-  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
-  if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
-  std::uint64_t after = request->after_seq();
-  while (!context->IsCancelled()) {
-    std::vector<JobManager::EventPtr> events;
-    bool ended = false;
-    if (grpc::Status s = jobs_->Events(request->job_id(), after, std::chrono::milliseconds(500),
-                                       request->omit_profile_points(), &events, &ended);
-        !s.ok()) {
-      return s;
-    }
-    for (const auto& e : events) {
-      if (!writer->Write(*e)) return {grpc::StatusCode::CANCELLED, "the watcher went away"};
-      after = e->seq();
-    }
-    if (ended) return grpc::Status::OK;
-  }
-  return {grpc::StatusCode::CANCELLED, "the watcher went away"};
+grpc::ServerWriteReactor<v1::JobEvent>* WheelwearService::WatchJob(
+    grpc::CallbackServerContext* context, const v1::WatchJobRequest* request) {
+  grpc::Status refused = Authorize(*context);
+  if (refused.ok()) refused = RequireJobId(request->job_id());
+  return new WatchReactor(jobs_, *request, refused);  // deletes itself when done
 }
 
 grpc::Status WheelwearService::GetResult(grpc::ServerContext* context,

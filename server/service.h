@@ -11,7 +11,10 @@
 
 namespace wheelwear::server {
 
-class WheelwearService final : public wheelwear::v1::Wheelwear::Service {
+// WatchJob runs on the callback API (a reactor per watcher, no thread: watch_reactor.h); the
+// rest are synchronous.
+class WheelwearService final : public wheelwear::v1::Wheelwear::WithCallbackMethod_WatchJob<
+                                   wheelwear::v1::Wheelwear::Service> {
  public:
   // With `api_tokens`, every call but those of the worker protocol (which carry their job's own
   // token) must bear one of them; none: calls are not authenticated.
@@ -43,8 +46,8 @@ class WheelwearService final : public wheelwear::v1::Wheelwear::Service {
                         v1::ListJobsResponse* response) override;
   grpc::Status CancelJob(grpc::ServerContext* context, const v1::CancelJobRequest* request,
                          v1::Job* response) override;
-  grpc::Status WatchJob(grpc::ServerContext* context, const v1::WatchJobRequest* request,
-                        grpc::ServerWriter<v1::JobEvent>* writer) override;
+  grpc::ServerWriteReactor<v1::JobEvent>* WatchJob(grpc::CallbackServerContext* context,
+                                                   const v1::WatchJobRequest* request) override;
   grpc::Status GetResult(grpc::ServerContext* context, const v1::GetResultRequest* request,
                          v1::Result* response) override;
   grpc::Status GetWearHistory(grpc::ServerContext* context,
@@ -76,7 +79,7 @@ class WheelwearService final : public wheelwear::v1::Wheelwear::Service {
                           v1::ReportWorkResponse* response) override;
 
  private:
-  grpc::Status Authorize(const grpc::ServerContext& context) const;
+  grpc::Status Authorize(const grpc::ServerContextBase& context) const;
 
   int database_schema_version_;
   std::chrono::system_clock::time_point started_at_;

@@ -1,6 +1,7 @@
 // Jobs on the real wheelweard (loopback, a real SQLite file): submitted, watched, cancelled and
 // read back through the real CLI and through gRPC, across a restart of the daemon.
 #include <algorithm>
+#include <atomic>
 #include <fstream>
 #include <future>
 #include <set>
@@ -735,6 +736,65 @@ TEST_F(JobsTest, SurvivesKillNineMidJobWithTheResultOfAnUninterruptedRun) {
 // With a checkpoint at every progress report, a job killed with -9 goes on from its last
 // checkpoint instead of its start, and one stopped by SIGTERM goes on from where it stopped; it
 // ends with exactly the result and the time history of an uninterrupted run, every event once.
+// The threads of a process, from /proc.
+int ThreadsOf(pid_t pid) {
+  int n = 0;
+  for ([[maybe_unused]] const auto& entry :
+       std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
+    ++n;
+  }
+  return n;
+}
+
+// WatchJob is a reactor per watcher on gRPC's callback API: 100 watchers of a running job add
+// no thread each to the daemon, and every one of them gets every event, in order, to the end.
+TEST_F(JobsTest, WatchersTakeNoThreadEach) {
+  v1::JobSpec spec = QuickstartSpec();
+  spec.set_simulated_time_s(6);
+  const std::string job = Submit(spec).job_id();
+  const int before = ThreadsOf(daemon_->pid());
+  constexpr int kWatchers = 100;
+  std::atomic<int> streaming{0};
+  std::atomic<int> complete{0};
+  std::vector<std::thread> watchers;
+  for (int i = 0; i < kWatchers; ++i) {
+    watchers.emplace_back([&] {
+      grpc::ClientContext context;
+      context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(300));
+      v1::WatchJobRequest request;
+      request.set_job_id(job);
+      request.set_omit_profile_points(true);
+      auto reader = stub_->WatchJob(&context, request);
+      v1::JobEvent e;
+      std::uint64_t expected = 1;
+      bool in_order = true;
+      bool counted = false;
+      while (reader->Read(&e)) {
+        in_order = in_order && e.seq() == expected;
+        expected = e.seq() + 1;
+        if (!counted) {
+          counted = true;
+          ++streaming;
+        }
+      }
+      if (reader->Finish().ok() && in_order && e.has_state() &&
+          e.state().state() == v1::JOB_STATE_SUCCEEDED) {
+        ++complete;
+      }
+    });
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (streaming.load() < kWatchers && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const int during = ThreadsOf(daemon_->pid());
+  for (auto& t : watchers) t.join();
+  EXPECT_EQ(streaming.load(), kWatchers);
+  EXPECT_EQ(complete.load(), kWatchers);
+  // gRPC's own pool may grow by a few; a thread per watcher would add 100.
+  EXPECT_LT(during - before, 20) << before << " threads before, " << during << " with watchers";
+}
+
 // A wear history larger than one message: GetWearHistory says so in words (RESOURCE_EXHAUSTED
 // naming StreamWearHistory), StreamWearHistory brings it in chunks each within the limit, and
 // the CLI's history and fetch read it whole.
