@@ -25,9 +25,12 @@ int main(int argc, char** argv) {
                  "with --tls-ca: client certificate (PEM), for a daemon that wants one");
   app.add_option("--tls-key", global.tls_key, "with --tls-cert: its private key (PEM)");
   app.require_subcommand(1);
+  // Global options after the subcommand work too (`wheelwear health --server HOST:PORT`): the
+  // subcommands made below pass what they do not know up to here.
+  app.fallthrough();
   app.footer(
       "Exit codes: 0 ok, 1 the job failed or was cancelled, 2 bad usage or input,\n"
-      "3 server unreachable or refused. See docs/cli.md.\n"
+      "3 the server: unreachable, too slow, refused or failed. See docs/cli.md.\n"
       "Example:\n  wheelwear health");
   RegisterServerCommands(app, global);
   RegisterContactCommand(app);

@@ -3,24 +3,30 @@
 #   scripts/test.sh             GCC, release build with debug info, in build/
 #   scripts/test.sh --sanitize  GCC, AddressSanitizer + UndefinedBehaviorSanitizer, in build-asan/
 #   scripts/test.sh --clang     Clang 14, Release, in build-clang/
+#   scripts/test.sh --tsan      GCC, ThreadSanitizer, in build-tsan/: the tests labelled
+#                               "threads" (the lifecycle, hub, executors and storage in process;
+#                               Debian's gRPC and Abseil are not instrumented, so the daemon's
+#                               own process would only report their internals)
 # Warnings are errors here (WHEELWEAR_WERROR=ON); a user's own build keeps them as warnings.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
 sanitize=OFF
+tsan=OFF
 build_dir=build
 build_type=RelWithDebInfo
 compilers=()
 case "${1:-}" in
   --sanitize) sanitize=ON; build_dir=build-asan ;;
+  --tsan) tsan=ON; build_dir=build-tsan ;;
   --clang)
     build_dir=build-clang
     build_type=Release
     compilers=(-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14)
     ;;
   "") ;;
-  *) echo "usage: scripts/test.sh [--sanitize | --clang]" >&2; exit 2 ;;
+  *) echo "usage: scripts/test.sh [--sanitize | --clang | --tsan]" >&2; exit 2 ;;
 esac
 
 ./scripts/bootstrap.sh
@@ -29,7 +35,16 @@ esac
 # Let ccache hit across checkouts in other folders (CI clones elsewhere).
 export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=1
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" "${compilers[@]}" \
-  -DWHEELWEAR_SANITIZE="$sanitize" -DWHEELWEAR_WERROR=ON -DWHEELWEAR_BUILD_BENCH=ON
+  -DWHEELWEAR_SANITIZE="$sanitize" -DWHEELWEAR_TSAN="$tsan" -DWHEELWEAR_WERROR=ON \
+  -DWHEELWEAR_BUILD_BENCH=ON
+if [ "$tsan" = ON ]; then
+  targets=(storage_database_test storage_stores_test storage_crash_test storage_writer_test
+           event_hub_test server_pieces_test job_manager_test server_auth_test)
+  cmake --build "$build_dir" -j 2 --target "${targets[@]}"
+  TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
+    ctest --test-dir "$build_dir" --output-on-failure -j 2 --timeout 600 -L threads --no-tests=error
+  exit 0
+fi
 # Two jobs: the machines have 2 cores, and gRPC translation units take ~600 MB each.
 cmake --build "$build_dir" -j 2
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

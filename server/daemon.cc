@@ -169,6 +169,10 @@ bool Daemon::Start(const DaemonConfig& config, std::string* error) {
     server_.reset();
     return false;
   }
+  // The whole server (service "") and the API by its own name, as probes ask for either; the
+  // storage callback below and the shutdown set both at once.
+  server_->GetHealthCheckService()->SetServingStatus(wheelwear::v1::Wheelwear::service_full_name(),
+                                                     true);
   server_->GetHealthCheckService()->SetServingStatus(true);
   spdlog::info("wheelweard listening on {} (port {}){}{}", config.listen_address, port_,
                config.tls_cert.empty() ? "" : ", TLS",

@@ -60,6 +60,12 @@ TEST_F(DaemonTest, HealthIsServingThroughTheCli) {
   const auto r = Cli({"--server", daemon_->address(), "health"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "SERVING\n");
+  // Global options after the subcommand, as users write them.
+  const auto after = Cli({"health", "--server", daemon_->address(), "--timeout", "5"});
+  EXPECT_EQ(after.exit_code, 0) << after.err;
+  EXPECT_EQ(after.out, "SERVING\n");
+  const auto nested = Cli({"profiles", "list", "--json", "--server", daemon_->address()});
+  EXPECT_EQ(nested.exit_code, 0) << nested.err;
 }
 
 TEST_F(DaemonTest, CliReadsTheServerFromTheEnvironment) {
@@ -77,6 +83,13 @@ TEST_F(DaemonTest, HealthAndReflectionThroughAGrpcClient) {
   grpc::health::v1::HealthCheckRequest request;
   grpc::health::v1::HealthCheckResponse response;
   ASSERT_TRUE(health->Check(&context, request, &response).ok());
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+  // The API by its own name, as a probe configured per service asks.
+  grpc::ClientContext named_context;
+  named_context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  grpc::health::v1::HealthCheckRequest named;
+  named.set_service("wheelwear.v1.Wheelwear");
+  ASSERT_TRUE(health->Check(&named_context, named, &response).ok());
   EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
 
   std::vector<std::string> services;

@@ -1,6 +1,9 @@
+# Label "unit-threads" (one label: gtest_discover_tests passes only one): the unit tests of code
+# that runs on several threads, which the ThreadSanitizer pass runs (scripts/test.sh --tsan);
+# `ctest -L unit` matches them too.
 wheelwear_add_test(units_test SOURCES units_test.cc LIBS wheelwear_sim LABELS unit)
 wheelwear_add_test(storage_database_test SOURCES storage_database_test.cc
-  LIBS wheelwear_storage SQLite::SQLite3 LABELS unit)
+  LIBS wheelwear_storage SQLite::SQLite3 LABELS unit-threads)
 wheelwear_add_test(contact_hertz_test SOURCES contact_hertz_test.cc LIBS wheelwear_sim LABELS unit)
 wheelwear_add_test(contact_kalker_test SOURCES contact_kalker_test.cc LIBS wheelwear_sim LABELS unit)
 wheelwear_add_test(contact_fastsim_test SOURCES contact_fastsim_test.cc LIBS wheelwear_sim LABELS unit)
@@ -10,17 +13,18 @@ wheelwear_add_test(dynamics_test SOURCES dynamics_test.cc LIBS wheelwear_sim Eig
   LABELS unit)
 wheelwear_add_test(wear_test SOURCES wear_test.cc LIBS wheelwear_sim LABELS unit)
 wheelwear_add_test(storage_stores_test SOURCES storage_stores_test.cc
-  LIBS wheelwear_storage LABELS unit)
+  LIBS wheelwear_storage LABELS unit-threads)
 wheelwear_add_test(slurm_parse_test SOURCES slurm_test.cc LIBS wheelwear_server LABELS unit)
 wheelwear_add_test(server_auth_test SOURCES server_auth_test.cc LIBS wheelwear_server wheelwear_base
-  LABELS unit)
+  LABELS unit-threads)
 wheelwear_add_test(storage_crash_test SOURCES storage_crash_test.cc
-  LIBS wheelwear_storage SQLite::SQLite3 LABELS unit)
+  LIBS wheelwear_storage SQLite::SQLite3 LABELS unit-threads)
 wheelwear_add_test(storage_writer_test SOURCES storage_writer_test.cc
-  LIBS wheelwear_storage LABELS unit)
+  LIBS wheelwear_storage LABELS unit-threads)
 wheelwear_add_test(test_data_test SOURCES test_data_test.cc LABELS unit)
 wheelwear_add_test(profile_formats_test SOURCES profile_formats_test.cc LIBS wheelwear_sim LABELS unit)
 wheelwear_add_test(wheel_rail_forces_test SOURCES wheel_rail_forces_test.cc LIBS wheelwear_sim Eigen3::Eigen LABELS unit)
-wheelwear_add_test(event_hub_test SOURCES event_hub_test.cc LIBS wheelwear_server LABELS unit)
+wheelwear_add_test(event_hub_test SOURCES event_hub_test.cc LIBS wheelwear_server LABELS unit-threads)
 wheelwear_add_test(server_pieces_test SOURCES server_pieces_test.cc LIBS wheelwear_server
-  wheelwear_jobspec LABELS unit)
+  wheelwear_jobspec LABELS unit-threads)
+wheelwear_add_test(job_manager_test SOURCES job_manager_test.cc LIBS wheelwear_server LABELS unit-threads)
