@@ -1,4 +1,5 @@
 // wheelwear contact: one Hertz + FASTSIM evaluation, locally.
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -6,6 +7,7 @@
 #include "client/cli.h"
 #include "client/contact_output.h"
 #include "sim/contact/evaluate.h"
+#include "sim/core/units.h"
 
 namespace wheelwear::client {
 namespace {
@@ -14,6 +16,7 @@ struct ContactOptions {
   contact::ContactCase c;
   std::string grid = "20x20";
   std::string bound = "parabolic";
+  double contact_angle_deg = 0;
   bool json = false;
   std::string map_path;
 };
@@ -40,6 +43,11 @@ void RunContact(const ContactOptions& o) {
   }
   c.bound = o.bound == "elliptic" ? contact::TractionBound::kElliptic
                                   : contact::TractionBound::kParabolic;
+  if (!(std::abs(o.contact_angle_deg) < 85.9)) {  // 1.5 rad, as ValidateContactCase
+    throw CommandError{kExitUsage, "--contact-angle-deg: must be within +/-85.9 deg (got " +
+                                       std::to_string(o.contact_angle_deg) + ")"};
+  }
+  c.contact_angle_rad = o.contact_angle_deg * units::kPi / 180.0;
   if (auto error = contact::ValidateContactCase(c)) {
     throw CommandError{kExitUsage, "invalid contact case: " + *error};
   }
@@ -92,6 +100,10 @@ void RegisterContactCommand(CLI::App& app) {
                   "wheel profile radius at the contact (m); negative where the wheel is concave");
   cmd->add_option("--rail-transverse-radius-m", o->c.rail_transverse_radius_m,
                   "rail head radius at the contact (m)");
+  cmd->add_option("--contact-angle-deg", o->contact_angle_deg,
+                  "contact angle (the normal's inclination; 0 on the tread, ~70 on a flange): "
+                  "the wheel's rolling curvature is cos(angle) / rolling radius")
+      ->capture_default_str();
   cmd->add_flag("--json", o->json, "one JSON object instead of the table");
   cmd->add_option("--map", o->map_path,
                   "write an SVG of the slip/adhesion region and the work distribution "

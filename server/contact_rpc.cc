@@ -31,6 +31,7 @@ grpc::Status EvaluateContact(const wheelwear::v1::EvaluateContactRequest& reques
     c.rolling_radius_m = request.hertz().rolling_radius_m();
     c.wheel_transverse_radius_m = request.hertz().wheel_transverse_radius_m();
     c.rail_transverse_radius_m = request.hertz().rail_transverse_radius_m();
+    c.contact_angle_rad = request.hertz().contact_angle_rad();
   }
   if (auto error = contact::ValidateContactCase(c)) {
     return {grpc::StatusCode::INVALID_ARGUMENT, *error};

@@ -69,6 +69,10 @@ std::optional<std::string> ValidateContactCase(const ContactCase& c) {
   if (std::isnan(*c.rail_transverse_radius_m) || *c.rail_transverse_radius_m == 0) {
     return Got("rail_transverse_radius_m", "must be non-zero", *c.rail_transverse_radius_m);
   }
+  // The wheel's rolling curvature is cos(delta) / r (Meusnier): it must stay positive.
+  if (!(std::abs(c.contact_angle_rad) < 1.5)) {
+    return Got("contact_angle_rad", "must be within +/-1.5 rad (86 deg)", c.contact_angle_rad);
+  }
   return std::nullopt;
 }
 

@@ -81,6 +81,30 @@ TEST(CliContact, MapIsAnSvgThatParses) {
   EXPECT_GT(std::stoi(check.out), 800);
 }
 
+// On a flange the wheel's rolling curvature is cos(delta) / r (Meusnier's theorem): a patch at
+// 70 deg is exactly the tread patch of a wheel of radius r / cos(70 deg), and not the patch of
+// radius r. The identity is the reference; the two runs are independent evaluations.
+TEST(CliContact, TheContactAngleScalesTheRollingCurvature) {
+  const auto patch = [](const std::string& radius, const std::string& angle_deg) {
+    const auto r =
+        Contact({"--normal-force-n", "40000", "--creep-x", "0.001", "--rolling-radius-m", radius,
+                 "--wheel-transverse-radius-m", "-0.05", "--rail-transverse-radius-m", "0.015",
+                 "--contact-angle-deg", angle_deg, "--json"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    return std::pair{j["a_m"].get<double>(), j["b_m"].get<double>()};
+  };
+  const double r = 0.42;
+  const auto flange = patch("0.42", "70");
+  char equivalent[32];
+  std::snprintf(equivalent, sizeof equivalent, "%.17g", r / std::cos(70.0 * M_PI / 180.0));
+  const auto same = patch(equivalent, "0");
+  EXPECT_NEAR(flange.first, same.first, 1e-9 * same.first);
+  EXPECT_NEAR(flange.second, same.second, 1e-9 * same.second);
+  const auto tread = patch("0.42", "0");
+  EXPECT_GT(std::abs(flange.first - tread.first), 0.01 * tread.first);
+}
+
 struct BadCase {
   std::vector<std::string> args;
   std::string message;
@@ -107,6 +131,10 @@ INSTANTIATE_TEST_SUITE_P(
                 "friction_coefficient"},
         BadCase{{"--normal-force-n", "5000", "--a-m", "0.005"}, "b_m: missing"},
         BadCase{{"--normal-force-n", "5000"}, "patch: give a_m and b_m"},
+        BadCase{{"--normal-force-n", "5000", "--rolling-radius-m", "0.42",
+                 "--wheel-transverse-radius-m", "inf", "--rail-transverse-radius-m", "0.3",
+                 "--contact-angle-deg", "90"},
+                "--contact-angle-deg: must be within +/-85.9 deg"},
         BadCase{{"--normal-force-n", "5000", "--a-m", "0.005", "--b-m", "0.005", "--grid", "20"},
                 "--grid"},
         BadCase{

@@ -1,6 +1,7 @@
 // The real wheelweard on a free loopback port with a temporary data dir, checked through the real
 // wheelwear CLI and through a gRPC client of our own.
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include <gmock/gmock.h>
@@ -138,6 +139,30 @@ TEST_F(DaemonTest, EvaluateContactAnswersAsTheCli) {
   EXPECT_DOUBLE_EQ(response.mz_n_m(), j["mz_n_m"].get<double>());
   EXPECT_DOUBLE_EQ(response.k_hat(), j["k_hat"].get<double>());
   EXPECT_EQ(response.strips_size(), static_cast<int>(j["strips"].size()));
+
+  // The Hertz data with a contact angle, as `wheelwear contact --contact-angle-deg`.
+  wheelwear::v1::EvaluateContactRequest flange;
+  flange.set_normal_force_n(40000);
+  flange.set_creep_x(0.001);
+  flange.mutable_hertz()->set_rolling_radius_m(0.42);
+  flange.mutable_hertz()->set_wheel_transverse_radius_m(-0.05);
+  flange.mutable_hertz()->set_rail_transverse_radius_m(0.015);
+  flange.mutable_hertz()->set_contact_angle_rad(70.0 * M_PI / 180.0);
+  grpc::ClientContext flange_context;
+  ASSERT_TRUE(stub->EvaluateContact(&flange_context, flange, &response).ok());
+  const auto flange_cli =
+      Cli({"contact", "--normal-force-n", "40000", "--creep-x", "0.001", "--rolling-radius-m",
+           "0.42", "--wheel-transverse-radius-m", "-0.05", "--rail-transverse-radius-m", "0.015",
+           "--contact-angle-deg", "70", "--json"});
+  ASSERT_EQ(flange_cli.exit_code, 0) << flange_cli.err;
+  const auto f = nlohmann::json::parse(flange_cli.out);
+  EXPECT_NEAR(response.a_m(), f["a_m"].get<double>(), 1e-12);
+  EXPECT_NEAR(response.b_m(), f["b_m"].get<double>(), 1e-12);
+  flange.mutable_hertz()->set_contact_angle_rad(1.6);
+  grpc::ClientContext bad_context;
+  const grpc::Status bad = stub->EvaluateContact(&bad_context, flange, &response);
+  EXPECT_EQ(bad.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(bad.error_message(), HasSubstr("contact_angle_rad"));
 }
 
 TEST_F(DaemonTest, EvaluateContactRejectsBadInputNamingTheField) {
