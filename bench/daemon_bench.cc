@@ -139,6 +139,7 @@ BENCHMARK(BM_JobRunTimeWithWatchers)
     ->Args({50, 0})
     ->Args({10, 1})
     ->Args({50, 1})
+    ->Args({200, 1})
     ->Iterations(5)
     ->UseRealTime()
     ->Unit(benchmark::kSecond);
