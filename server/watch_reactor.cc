@@ -70,7 +70,7 @@ void WatchReactor::Next() {
       break;
     }
     pending_.assign(events.begin(), events.end());
-    if (!pending_.empty()) continue;
+    if (!pending_.empty() || cancelled_) continue;  // write, or finish (cancelled meanwhile)
     // Caught up: the hub wakes the reactor when the job's next event is published.
     std::weak_ptr<Shared> weak = shared_;
     subscription_ = hub_->Subscribe(job_id_, after_, [weak] {
