@@ -2,15 +2,12 @@
 
 #include <algorithm>
 
+#include "server/job_state.h"
+
 namespace wheelwear::server {
 namespace {
 
-bool EndsItsJob(const v1::JobEvent& e) {
-  if (!e.has_state()) return false;
-  const v1::JobState s = e.state().state();
-  return s == v1::JOB_STATE_SUCCEEDED || s == v1::JOB_STATE_FAILED ||
-         s == v1::JOB_STATE_CANCELLED || s == v1::JOB_STATE_STOPPED;
-}
+bool EndsItsJob(const v1::JobEvent& e) { return e.has_state() && IsTerminal(e.state().state()); }
 
 }  // namespace
 

@@ -22,11 +22,6 @@ const char* ExecutorKindName(ExecutorKind kind) {
   return kind == ExecutorKind::kSlurm ? "slurm" : "local";
 }
 
-bool IsTerminal(v1::JobState s) {
-  return s == v1::JOB_STATE_SUCCEEDED || s == v1::JOB_STATE_FAILED ||
-         s == v1::JOB_STATE_CANCELLED || s == v1::JOB_STATE_STOPPED;
-}
-
 grpc::Status StorageToGrpc(const storage::Status& s) {
   using C = storage::Status::Code;
   switch (s.code()) {

@@ -18,6 +18,7 @@
 #include <grpcpp/support/status.h>
 
 #include "server/job_runner.h"
+#include "server/job_state.h"
 #include "sim/simulation/simulation.h"
 #include "storage/database.h"
 #include "storage/stores.h"
@@ -84,8 +85,7 @@ class JobHost {
   virtual bool MayGoOn(const std::string& id, LocalRun* run) = 0;
   virtual void Append(const std::string& id, v1::JobEvent event) = 0;
   virtual void SaveCheckpoint(const std::string& id, v1::EngineCheckpoint checkpoint) = 0;
-  virtual void EndLocalRun(const std::string& id, const LocalRun& run,
-                           const JobRunOutcome& outcome) = 0;
+  virtual void EndLocalRun(const std::string& id, const JobRunOutcome& outcome) = 0;
   virtual std::chrono::milliseconds checkpoint_interval() const = 0;
 
   // Runs `body` with the lifecycle's lock held (for executors that keep records in storage).
@@ -125,9 +125,6 @@ class Executor {
   virtual grpc::Status ReportWork(const std::string& token, const v1::ReportWorkRequest& request,
                                   v1::ReportWorkResponse* response);
 };
-
-// A job state from which nothing follows.
-bool IsTerminal(v1::JobState state);
 
 // A storage failure as the API answers it (a busy or full database: UNAVAILABLE, try again).
 grpc::Status StorageToGrpc(const storage::Status& status);

@@ -111,8 +111,7 @@ void JobManager::SaveCheckpoint(const std::string& id, v1::EngineCheckpoint chec
   writer_->Append(id, std::make_shared<const v1::EngineCheckpoint>(std::move(checkpoint)));
 }
 
-void JobManager::EndLocalRun(const std::string& id, const LocalRun& /*run*/,
-                             const JobRunOutcome& outcome) {
+void JobManager::EndLocalRun(const std::string& id, const JobRunOutcome& outcome) {
   {
     std::lock_guard lock(mu_);
     if (outcome.cancelled && stopping_ && cancel_requested_.count(id) == 0) {

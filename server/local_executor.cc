@@ -36,7 +36,7 @@ void LocalExecutor::Run(const std::string& id) {
     return !run->shutting_down;
   };
   const JobRunOutcome outcome = RunJob(run->c, sink, checkpoints);
-  host_->EndLocalRun(id, *run, outcome);
+  host_->EndLocalRun(id, outcome);
 }
 
 }  // namespace wheelwear::server

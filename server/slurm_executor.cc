@@ -3,16 +3,11 @@
 #include <spdlog/spdlog.h>
 
 #include "server/auth.h"
+#include "server/request_checks.h"
 #include "sim/profile/builtin.h"
 
 namespace wheelwear::server {
 namespace {
-
-std::int64_t NowMs() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 // The job of a worker's call, once its token is checked.
 grpc::Status WorkerJob(storage::Database* db, const std::string& id, const std::string& token,

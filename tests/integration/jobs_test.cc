@@ -1127,7 +1127,7 @@ TEST_F(JobsTest, AWriterQueueOfOneEventLosesNothingButProgress) {
   };
   std::vector<v1::JobEvent> reference_events;
   const v1::Result reference = finished_result(Submit(spec).job_id(), &reference_events);
-  ASSERT_EQ(daemon_->Stop(SIGTERM, std::chrono::seconds(10)), 0);
+  ASSERT_EQ(daemon_->Stop(SIGTERM, std::chrono::seconds(10)), 0) << Slurp(daemon_->log_path());
   Start({"--workers", "2", "--writer-max-queued-events", "1"});
   // Two at once, so that their events compete for the one place.
   const std::string a = Submit(spec).job_id();

@@ -138,7 +138,7 @@ class FakeHost final : public JobHost {
     appended_[id].push_back(std::move(event));
   }
   void SaveCheckpoint(const std::string&, v1::EngineCheckpoint) override {}
-  void EndLocalRun(const std::string& id, const LocalRun&, const JobRunOutcome& outcome) override {
+  void EndLocalRun(const std::string& id, const JobRunOutcome& outcome) override {
     std::lock_guard lock(mu_);
     ended_[id] = outcome;
   }
