@@ -60,8 +60,8 @@ bool Security(const DaemonConfig& config, std::vector<std::string>* tokens_out,
     return false;
   }
   const bool use_tls = !config.tls_cert.empty() || !config.tls_key.empty();
-  if (!IsLoopbackListenAddress(config.listen_address) && tokens.empty() && !use_tls &&
-      !config.allow_insecure) {
+  const bool loopback = IsLoopbackListenAddress(config.listen_address);
+  if (!loopback && tokens.empty() && !use_tls && !config.allow_insecure) {
     *error = "--listen " + config.listen_address +
              ": beyond loopback the whole API would be open to anyone who reaches it; protect it "
              "with --auth-token-file and --tls-cert/--tls-key, or give --allow-insecure";
@@ -71,7 +71,7 @@ bool Security(const DaemonConfig& config, std::vector<std::string>* tokens_out,
     spdlog::warn("--auth-token-file {}: readable by other users (chmod 600 it)",
                  config.auth_token_file.string());
   }
-  if (!IsLoopbackListenAddress(config.listen_address) && !use_tls) {
+  if (!loopback && !use_tls) {
     spdlog::warn(
         "--listen {}: plaintext beyond loopback{}", config.listen_address,
         tokens.empty() ? " and no tokens (--allow-insecure)" : ": tokens can be read on the wire");

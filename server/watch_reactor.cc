@@ -1,17 +1,8 @@
 #include "server/watch_reactor.h"
 
-#include <atomic>
 #include <chrono>
 
 namespace wheelwear::server {
-namespace {
-
-std::atomic<std::int64_t> live_watchers{0};
-
-}  // namespace
-
-std::int64_t WatchReactor::live() { return live_watchers.load(); }
-
 WatchReactor::WatchReactor(JobManager* jobs, const v1::WatchJobRequest& request,
                            const grpc::Status& refused)
     : jobs_(jobs),
@@ -20,7 +11,6 @@ WatchReactor::WatchReactor(JobManager* jobs, const v1::WatchJobRequest& request,
       light_(request.omit_profile_points()),
       shared_(std::make_shared<Shared>()),
       after_(request.after_seq()) {
-  ++live_watchers;
   shared_->reactor = this;
   if (!refused.ok()) {
     finished_ = true;
@@ -130,7 +120,6 @@ void WatchReactor::OnDone() {
     subscription = subscription_;
   }
   if (subscription != 0) hub_->Unsubscribe(subscription);
-  --live_watchers;
   delete this;
 }
 

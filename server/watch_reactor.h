@@ -27,9 +27,6 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::JobEvent> {
   void OnCancel() override;
   void OnDone() override;
 
-  // Watchers alive now (for status and tests).
-  static std::int64_t live();
-
  private:
   // What the reactor and a hub notification share; outlives the reactor when a notification is
   // still on its way.

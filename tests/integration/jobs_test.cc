@@ -458,9 +458,6 @@ TEST_F(JobsTest, RefusesOutOfRangeEnumsHostileSizesAndNamesTheRightValue) {
   EXPECT_THAT(refused(many).error_message(), HasSubstr("labels: 65 labels, more than 64"));
 
   v1::UploadProfileRequest upload;
-  *upload.mutable_profile() = request.spec().wheel_profile().has_inline_()
-                                  ? request.spec().wheel_profile().inline_()
-                                  : v1::Profile();
   upload.mutable_profile()->set_kind(v1::PROFILE_KIND_WHEEL);
   for (int i = 0; i < 40; ++i) {
     upload.mutable_profile()->add_y_m(-0.06 + 0.003 * i);

@@ -154,5 +154,33 @@ TEST(EventHub, WaitersWakeAtAPublicationTheDeadlineOrClose) {
   EXPECT_FALSE(hub.WaitNewer("j", 2, Clock::now() + std::chrono::seconds(20)));  // and later
 }
 
+// The reactors' face: a one-shot notification at the job's next publication (not another
+// job's), none when the event is there already, none after Unsubscribe, every one at Close.
+TEST(EventHub, SubscriptionsFireOnceAtTheJobsNextEventOrAtClose) {
+  EventHub hub;
+  hub.Add("j", Progress(1));
+  int fired = 0;
+  EXPECT_EQ(hub.Subscribe("j", 0, [&] { ++fired; }), 0u);  // seq 1 is newer: read it now
+  EXPECT_NE(hub.Subscribe("j", 1, [&] { ++fired; }), 0u);
+  const std::uint64_t dropped = hub.Subscribe("j", 1, [&] { fired += 100; });
+  EXPECT_EQ(hub.subscriptions(), 2u);
+  hub.Unsubscribe(dropped);
+  hub.Add("other", Progress(7));
+  EXPECT_EQ(fired, 0);
+  hub.Stage("j", Progress(2));
+  EXPECT_EQ(fired, 0);  // staged, not committed
+  hub.Publish(true);
+  EXPECT_EQ(fired, 1);
+  EXPECT_EQ(hub.subscriptions(), 0u);
+  hub.Add("j", Progress(3));
+  EXPECT_EQ(fired, 1);  // one-shot
+
+  EXPECT_NE(hub.Subscribe("j", 3, [&] { fired += 10; }), 0u);
+  hub.Close();
+  EXPECT_EQ(fired, 11);
+  EXPECT_TRUE(hub.closed());
+  EXPECT_EQ(hub.Subscribe("j", 3, [&] { ++fired; }), 0u);  // closed: nothing registered
+}
+
 }  // namespace
 }  // namespace wheelwear::server
