@@ -30,3 +30,9 @@ target_link_libraries(executor_bench PRIVATE wheelwear_server benchmark::benchma
 target_compile_definitions(executor_bench PRIVATE WHEELWEARD_BINARY="$<TARGET_FILE:wheelweard>")
 add_dependencies(executor_bench wheelweard)
 wheelwear_project_target(executor_bench)
+
+add_executable(wear_storage_bench wear_storage_bench.cc)
+target_link_libraries(wear_storage_bench PRIVATE wheelwear_server SQLite::SQLite3
+  benchmark::benchmark benchmark::benchmark_main)
+target_compile_definitions(wear_storage_bench PRIVATE WHEELWEAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+wheelwear_project_target(wear_storage_bench)

@@ -6,6 +6,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "storage/codec.h"
 #include "storage/stores.h"
 
 namespace wheelwear::storage {
@@ -67,6 +68,32 @@ void BM_ReadHistory500x1000(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ReadHistory500x1000)->Unit(benchmark::kMillisecond);
+
+// The codec's cost per snapshot of 1,400 points (a worn AAR profile's size): a delta whose change
+// is confined to a band, as a profile update makes, encoded and decoded.
+void BM_SnapshotDelta1400(benchmark::State& state) {
+  ProfilePoints base;
+  for (int i = 0; i < 1400; ++i) {
+    base.y_m.push_back(-0.07 + 1e-4 * i);
+    base.z_m.push_back(0.05 * base.y_m.back());
+  }
+  ProfilePoints worn = base;
+  for (int i = 500; i < 900; ++i)
+    worn.z_m[static_cast<size_t>(i)] += 1e-7 * (i - 500) * (900 - i) / 4e4;
+  const bool decode = state.range(0) == 1;
+  const std::string blob = EncodePoints(worn, &base, {1, 0});
+  ProfilePoints out;
+  for (auto _ : state) {
+    if (decode) {
+      DecodePoints(SnapshotEncoding::kDelta, blob, &base, "bench", &out);
+      benchmark::DoNotOptimize(out.z_m.data());
+    } else {
+      benchmark::DoNotOptimize(EncodePoints(worn, &base, {1, 0}).size());
+    }
+  }
+  state.counters["bytes"] = static_cast<double>(blob.size());
+}
+BENCHMARK(BM_SnapshotDelta1400)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace wheelwear::storage

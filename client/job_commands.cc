@@ -44,9 +44,13 @@ nlohmann::json JobJson(const v1::Job& j) {
   using google::protobuf::util::TimeUtil;
   nlohmann::json labels = nlohmann::json::object();
   for (const auto& [k, v] : j.labels()) labels[k] = v;
-  return {{"job_id", j.job_id()},     {"state", StateName(j.state())},
-          {"progress", j.progress()}, {"error", j.error()},
-          {"labels", labels},         {"created_at", TimeUtil::ToString(j.created_at())}};
+  return {{"job_id", j.job_id()},
+          {"state", StateName(j.state())},
+          {"progress", j.progress()},
+          {"error", j.error()},
+          {"labels", labels},
+          {"created_at", TimeUtil::ToString(j.created_at())},
+          {"stored_bytes", j.stored_bytes()}};
 }
 
 // A result event's JSON: the wheels of summary.json.
@@ -526,8 +530,10 @@ void RegisterJobCommands(CLI::App& app, const GlobalOptions& global) {
     if (ho->json) {
       std::cout << JobJson(job).dump() << "\n";
     } else {
-      std::printf("%s  %s  %.0f%%%s%s\n", job.job_id().c_str(), StateName(job.state()).c_str(),
-                  100.0 * job.progress(), job.error().empty() ? "" : "  ", job.error().c_str());
+      std::printf("%s  %s  %.0f%%  %.2f MB stored%s%s\n", job.job_id().c_str(),
+                  StateName(job.state()).c_str(), 100.0 * job.progress(),
+                  1e-6 * static_cast<double>(job.stored_bytes()), job.error().empty() ? "" : "  ",
+                  job.error().c_str());
     }
   });
 
@@ -589,6 +595,20 @@ void RegisterJobCommands(CLI::App& app, const GlobalOptions& global) {
     request.set_job_id(co->job_id);
     const v1::Job job = Connect(global).Unary(&v1::Wheelwear::Stub::CancelJob, request);
     std::cout << job.job_id() << " " << StateName(job.state()) << "\n";
+  });
+
+  auto dop = std::make_shared<JobOptions>();
+  auto* delete_job = app.add_subcommand(
+      "delete", "Delete an ended job with its events, profiles and result, freeing their space");
+  delete_job->add_option("job", dop->job_id, "job id")->required();
+  delete_job->footer(
+      "Example:\n  wheelwear delete j-0123456789ab\nExit codes: 0 deleted, 2 no such job or "
+      "one still queued or running (cancel it first), 3 server unreachable.");
+  delete_job->callback([&global, dop]() {
+    v1::DeleteJobRequest request;
+    request.set_job_id(dop->job_id);
+    Connect(global).Unary(&v1::Wheelwear::Stub::DeleteJob, request);
+    std::cout << dop->job_id << " deleted\n";
   });
 
   auto yo = std::make_shared<HistoryOptions>();

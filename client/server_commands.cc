@@ -106,7 +106,9 @@ void RegisterServerCommands(CLI::App& app, const GlobalOptions& global) {
                                     {"max_sweep_jobs", l.max_sweep_jobs()},
                                     {"max_profile_points", l.max_profile_points()},
                                     {"max_simulated_time_s", l.max_simulated_time_s()},
-                                    {"max_message_bytes", l.max_message_bytes()}}},
+                                    {"max_message_bytes", l.max_message_bytes()},
+                                    {"max_job_bytes", l.max_job_bytes()},
+                                    {"max_database_bytes", l.max_database_bytes()}}},
                                   {"writer",
                                    {{"queued", w.queued()},
                                     {"max_queued", w.max_queued()},
@@ -116,7 +118,8 @@ void RegisterServerCommands(CLI::App& app, const GlobalOptions& global) {
                                     {"dropped", w.dropped()},
                                     {"producers_wait_s", w.producers_wait_s()}}},
                                   {"storage_fault", s.storage_fault()},
-                                  {"storage_fault_s", s.storage_fault_s()}}
+                                  {"storage_fault_s", s.storage_fault_s()},
+                                  {"database_bytes", s.database_bytes()}}
                        .dump()
                 << "\n";
       return;
@@ -141,6 +144,15 @@ void RegisterServerCommands(CLI::App& app, const GlobalOptions& global) {
         static_cast<unsigned long long>(w.batches()),
         static_cast<unsigned long long>(w.coalesced()),
         static_cast<unsigned long long>(w.dropped()), w.producers_wait_s());
+    const auto& l = s.limits();
+    std::printf("database: %.1f MB in use", 1e-6 * static_cast<double>(s.database_bytes()));
+    if (l.max_database_bytes() > 0) {
+      std::printf(" of %.1f MB", 1e-6 * static_cast<double>(l.max_database_bytes()));
+    }
+    if (l.max_job_bytes() > 0) {
+      std::printf(", %.1f MB per job at most", 1e-6 * static_cast<double>(l.max_job_bytes()));
+    }
+    std::printf("\n");
   });
 }
 

@@ -28,6 +28,8 @@ struct DaemonConfig {
   double storage_full_timeout_s = 600;
   // The database file at most, in bytes (0: as the disk allows); beyond, as on a full disk.
   std::uint64_t max_database_bytes = 0;
+  // What one job may store (events and snapshots), in bytes (0: no quota); beyond, it fails.
+  std::uint64_t max_job_bytes = 0;
   // Wall-clock seconds between checkpoints of a running job's engine (0: every progress report).
   double checkpoint_interval_s = 10;
   // TLS: the server's certificate chain and key (PEM files); with a client CA, clients must

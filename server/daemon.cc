@@ -38,6 +38,8 @@ JobManagerOptions JobOptions(const DaemonConfig& config) {
       std::chrono::milliseconds(std::llround(config.checkpoint_interval_s * 1000));
   job_options.storage_full_timeout =
       std::chrono::milliseconds(std::llround(config.storage_full_timeout_s * 1000));
+  job_options.max_job_bytes = config.max_job_bytes;
+  job_options.max_database_bytes = config.max_database_bytes;
   job_options.slurm = config.slurm;
   job_options.slurm_max_attempts = config.slurm_max_attempts;
   if (job_options.slurm.work_dir.empty()) job_options.slurm.work_dir = config.data_dir / "slurm";

@@ -60,6 +60,7 @@ class LockedJobs {
   virtual std::uint64_t StoredRunEvents(const std::string& id) = 0;
   // The job's stored checkpoint, if it has a readable one.
   virtual bool StoredCheckpoint(const std::string& id, v1::EngineCheckpoint* cp) = 0;
+  // Its run is to stop: cancelled, or failed for want of space or past its quota.
   virtual bool CancelRequested(const std::string& id) = 0;
   // A write that failed for want of space, or one that succeeded: status and health follow.
   virtual void StorageFull(const std::string& message) = 0;

@@ -36,6 +36,7 @@ void JobManager::Publish(bool committed) {
     if (!e->has_state()) continue;
     // Stored: logged once, and an end counted in the throughput.
     const v1::JobState state = e->state().state();
+    if (IsTerminal(state)) storage_failed_.erase(id);
     spdlog::info("job {} {}{}", id, storage::JobStateName(state),
                  e->state().reason().empty() ? "" : ": " + e->state().reason());
     v1::Job job;
@@ -60,7 +61,10 @@ std::uint64_t JobManager::StoredRunEvents(const std::string& id) {
   std::uint64_t after = 0;
   while (true) {
     std::vector<v1::JobEvent> page;
-    if (!storage::EventLog(db_).ReadAfter(id, after, 1000, &page).ok() || page.empty()) break;
+    if (!storage::EventLog(db_).ReadAfter(id, after, 1000, &page, /*with_points=*/false).ok() ||
+        page.empty()) {
+      break;
+    }
     for (const auto& e : page) {
       if (!e.has_progress() && !e.has_snapshot() && !e.has_history()) continue;
       last = std::max(last, e.run_index());
@@ -80,14 +84,8 @@ void JobManager::Write(std::vector<storage::EventWriter::Item>* batch) {
   // acknowledged to anyone).
   for (int attempt = 1;; ++attempt) {
     std::unique_lock lock(mu_);
-    // Of a job failed for want of space only its end is stored, and as that failure.
     std::erase_if(*batch, [&](storage::EventWriter::Item& item) {
-      const auto failed = storage_failed_.find(item.job_id);
-      if (failed == storage_failed_.end()) return false;
-      if (!item.event.has_state() || !IsTerminal(item.event.state().state())) return true;
-      item.event.mutable_state()->set_state(v1::JOB_STATE_FAILED);
-      item.event.mutable_state()->set_reason(failed->second);
-      return false;
+      return !item.checkpoint && !KeepOfFailed(item.job_id, &item.event);
     });
     const storage::Status s = db_->Transaction(
         "writing " + std::to_string(batch->size()) + " events of running jobs", [&] {
@@ -108,11 +106,6 @@ void JobManager::Write(std::vector<storage::EventWriter::Item>* batch) {
         });
     Publish(s.ok());
     if (s.ok()) {
-      for (const auto& item : *batch) {
-        if (item.event.has_state() && IsTerminal(item.event.state().state())) {
-          storage_failed_.erase(item.job_id);
-        }
-      }
       if (storage_fault_) ClearStorageFault();
       return;
     }
@@ -188,16 +181,33 @@ storage::Status JobManager::Ingest(const std::string& id, const v1::JobEvent& e)
   return s;
 }
 
-storage::Status JobManager::IngestLocked(const std::string& id, const v1::JobEvent& e) {
+bool JobManager::KeepOfFailed(const std::string& id, v1::JobEvent* e) const {
+  const auto failed = storage_failed_.find(id);
+  if (failed == storage_failed_.end()) return true;
+  // Of a job failed for want of space (or past its quota) only its end is stored, and as that
+  // failure.
+  if (!e->has_state() || !IsTerminal(e->state().state())) return false;
+  e->mutable_state()->set_state(v1::JOB_STATE_FAILED);
+  e->mutable_state()->set_reason(failed->second);
+  return true;
+}
+
+storage::Status JobManager::IngestLocked(const std::string& id, const v1::JobEvent& in) {
+  v1::JobEvent failed_end;  // a worker's end of a failed job, as that failure
+  const v1::JobEvent* event = &in;
+  if (storage_failed_.count(id) != 0) {
+    failed_end = in;
+    if (!KeepOfFailed(id, &failed_end)) return storage::Status::Ok();
+    event = &failed_end;
+  }
+  const v1::JobEvent& e = *event;
   // Every store's answer is checked: an event is never committed without what it carries (a
-  // full disk fails one statement and leaves the transaction open).
+  // full disk fails one statement and leaves the transaction open). A snapshot's points are
+  // stored by the event log, once.
   storage::Status s;
   switch (e.event_case()) {
     case v1::JobEvent::kProgress:
       s = storage::JobStore(db_).SetProgress(id, e.progress().fraction());
-      break;
-    case v1::JobEvent::kSnapshot:
-      s = storage::SnapshotStore(db_).Put(id, e.snapshot());
       break;
     case v1::JobEvent::kResult:
       s = storage::ResultStore(db_).Put(id, e.result());
@@ -219,7 +229,24 @@ storage::Status JobManager::IngestLocked(const std::string& id, const v1::JobEve
       break;
   }
   if (!s.ok()) return s;
-  return Emit(id, e);
+  if (s = Emit(id, e); !s.ok()) return s;
+  CheckJobQuota(id);
+  return storage::Status::Ok();
+}
+
+void JobManager::CheckJobQuota(const std::string& id) {
+  if (options_.max_job_bytes == 0 || storage_failed_.count(id) != 0) return;
+  std::int64_t bytes = 0;
+  if (!storage::JobStore(db_).StoredBytes(id, &bytes).ok() ||
+      static_cast<std::uint64_t>(bytes) <= options_.max_job_bytes) {
+    return;
+  }
+  const std::string reason = "storage quota reached: the job has stored " + std::to_string(bytes) +
+                             " bytes, more than --max-job-bytes " +
+                             std::to_string(options_.max_job_bytes);
+  spdlog::error("job {}: failing it: {}", id, reason);
+  storage_failed_.emplace(id, reason);
+  interrupts_.fetch_add(1);  // its run stops at its next report (a Slurm worker is told to stop)
 }
 
 void JobManager::ChangeState(const std::string& id, v1::JobState state, const std::string& reason) {

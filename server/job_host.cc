@@ -137,7 +137,9 @@ void JobManager::Locked(const std::function<void(LockedJobs&)>& body) {
 
 std::uint64_t JobManager::LastSeq(const std::string& id) { return last_seq_[id]; }
 
-bool JobManager::CancelRequested(const std::string& id) { return cancel_requested_.count(id) != 0; }
+bool JobManager::CancelRequested(const std::string& id) {
+  return cancel_requested_.count(id) != 0 || storage_failed_.count(id) != 0;
+}
 
 void JobManager::StorageWritable() {
   if (storage_fault_) ClearStorageFault();

@@ -147,6 +147,7 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* jo
   }
   std::lock_guard lock(mu_);
   if (stopping_) return {grpc::StatusCode::UNAVAILABLE, "the daemon is shutting down"};
+  if (grpc::Status s = RefuseWhileFull(); !s.ok()) return s;
   if (queue_.size() >= options_.max_queue) {
     return {grpc::StatusCode::RESOURCE_EXHAUSTED,
             "the queue is full (" + std::to_string(options_.max_queue) + " jobs)"};
@@ -191,6 +192,14 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* jo
   spdlog::info("job {} QUEUED", j.job_id());
   work_cv_.notify_one();
   return grpc::Status::OK;
+}
+
+grpc::Status JobManager::RefuseWhileFull() const {
+  if (!storage_fault_) return grpc::Status::OK;
+  return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+          "storage full, no new jobs until space is freed (delete ended jobs with `wheelwear "
+          "delete`, or raise --max-database-bytes): " +
+              *storage_fault_};
 }
 
 // Called with mu_ held.
@@ -256,6 +265,7 @@ grpc::Status JobManager::SubmitSweep(const v1::SubmitSweepRequest& request, v1::
 
   std::lock_guard lock(mu_);
   if (stopping_) return {grpc::StatusCode::UNAVAILABLE, "the daemon is shutting down"};
+  if (grpc::Status s = RefuseWhileFull(); !s.ok()) return s;
   if (queue_.size() + jobs.size() > options_.max_queue) {
     return {grpc::StatusCode::RESOURCE_EXHAUSTED,
             "the queue cannot take " + std::to_string(jobs.size()) + " more jobs (" +
@@ -370,6 +380,10 @@ grpc::Status JobManager::Status(v1::ServerStatus* status) {
   l->set_max_profile_points(static_cast<std::uint32_t>(options_.max_profile_points));
   l->set_max_simulated_time_s(options_.max_simulated_time_s);
   l->set_max_message_bytes(static_cast<std::uint32_t>(options_.max_message_bytes));
+  l->set_max_job_bytes(options_.max_job_bytes);
+  l->set_max_database_bytes(options_.max_database_bytes);
+  std::uint64_t used = 0;
+  if (db_->UsedBytes(&used).ok()) status->set_database_bytes(used);
   const storage::EventWriterStats w = writer_->stats();
   auto* ws = status->mutable_writer();
   ws->set_queued(w.queued);

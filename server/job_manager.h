@@ -54,6 +54,10 @@ struct JobManagerOptions {
   // How long the events of running jobs wait for space on a full disk (or database quota)
   // before their jobs fail with the reason.
   std::chrono::milliseconds storage_full_timeout{600000};
+  // What one job may store, in bytes (0: no quota): a job past it fails with the reason.
+  std::uint64_t max_job_bytes = 0;
+  // The database's cap in force (0: none), reported in the status.
+  std::uint64_t max_database_bytes = 0;
 };
 
 // The job lifecycle: the queue, the states and their transitions, replay and resume after a
@@ -171,6 +175,12 @@ class JobManager final : private JobHost, private LockedJobs {
   // Marks the jobs of a batch that cannot be written to fail with the reason. Called with mu_
   // held.
   void FailForStorage(const std::vector<storage::EventWriter::Item>& batch);
+  // Marks a job that has stored more than options_.max_job_bytes to fail with the reason.
+  // Called with mu_ held.
+  void CheckJobQuota(const std::string& id);
+  // Of a job marked failed in storage_failed_: false for an event not to store, and its end
+  // turned into that failure. True for every event of other jobs. Called with mu_ held.
+  bool KeepOfFailed(const std::string& id, v1::JobEvent* event) const;
   // The last run_index of a job's stored progress, snapshot and history events: what a replay
   // skips.
   std::uint64_t StoredRunEvents(const std::string& job_id) override;
@@ -180,6 +190,9 @@ class JobManager final : private JobHost, private LockedJobs {
   void ChangeState(const std::string& job_id, v1::JobState state,
                    const std::string& reason) override;
   grpc::Status GetSweepLocked(const std::string& sweep_id, v1::Sweep* sweep);
+  // RESOURCE_EXHAUSTED while the database is full: new jobs would only wait behind the held
+  // ones. Called with mu_ held.
+  grpc::Status RefuseWhileFull() const;
   // The daemon's own limits on a spec (beyond its validity): INVALID_ARGUMENT naming the field.
   grpc::Status CheckLimits(const v1::JobSpec& spec, const std::string& field) const;
 
@@ -220,7 +233,8 @@ class JobManager final : private JobHost, private LockedJobs {
   std::optional<std::string> storage_fault_;
   std::chrono::steady_clock::time_point storage_fault_since_;
   std::chrono::steady_clock::time_point storage_fault_logged_;
-  // Jobs failed for want of space, with the reason, until their FAILED state is stored.
+  // Jobs failed for want of space or past their quota, with the reason, until their FAILED
+  // state is stored.
   std::map<std::string, std::string> storage_failed_;
   std::function<void(bool)> on_storage_health_;  // set by Start
   // Throughput: jobs ended in the last 10 minutes, with their simulated time.

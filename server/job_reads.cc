@@ -132,8 +132,9 @@ grpc::Status JobManager::Events(const std::string& job_id, std::uint64_t after,
         if (storage::Status s = storage::JobStore(reading.db()).Get(job_id, &job); !s.ok()) {
           return StorageToGrpc(s);
         }
-        if (storage::Status s =
-                storage::EventLog(reading.db()).ReadAfter(job_id, after, kMaxEvents, &stored);
+        if (storage::Status s = storage::EventLog(reading.db())
+                                    .ReadAfter(job_id, after, kMaxEvents, &stored,
+                                               /*with_points=*/!light);
             !s.ok()) {
           return StorageToGrpc(s);
         }

@@ -94,6 +94,10 @@ void AddLimitOptions(CLI::App& app, wheelwear::server::DaemonConfig* out) {
                  "the database file at most, in bytes (0: as the disk allows); beyond it the "
                  "daemon behaves as on a full disk")
       ->capture_default_str();
+  app.add_option("--max-job-bytes", config.max_job_bytes,
+                 "what one job may store (its events and profile snapshots), in bytes (0: no "
+                 "quota); a job past it fails with the reason")
+      ->capture_default_str();
   app.add_option("--max-sweep-jobs", config.max_sweep_jobs, "combinations of one sweep at most")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();

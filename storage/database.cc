@@ -130,6 +130,20 @@ Status Database::SetMaxBytes(std::uint64_t bytes, std::uint64_t* in_force) {
   return Status::Ok();
 }
 
+Status Database::UsedBytes(std::uint64_t* bytes) {
+  int page_size = 0;
+  int pages = 0;
+  int free_pages = 0;
+  for (auto [sql, out] :
+       {std::pair{"PRAGMA page_size", &page_size}, std::pair{"PRAGMA page_count", &pages},
+        std::pair{"PRAGMA freelist_count", &free_pages}}) {
+    if (Status s = QueryInt(db_, sql, out); !s.ok()) return s;
+  }
+  *bytes = static_cast<std::uint64_t>(std::max(pages - free_pages, 0)) *
+           static_cast<std::uint64_t>(page_size);
+  return Status::Ok();
+}
+
 std::string Database::journal_mode() const {
   sqlite3_stmt* stmt = nullptr;
   std::string mode;

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "storage/codec.h"
 #include "storage/status.h"
 
 struct sqlite3;
@@ -17,7 +18,7 @@ namespace wheelwear::storage {
 class Database {
  public:
   // The schema version this build writes; migrations bring any earlier file up to it.
-  static constexpr int kSchemaVersion = 3;
+  static constexpr int kSchemaVersion = 4;
   static constexpr const char* kFileName = "wheelwear.db";
 
   // Opens `path`, creating it when missing, and migrates it to kSchemaVersion. A file written by
@@ -44,6 +45,11 @@ class Database {
   Status SetMaxBytes(std::uint64_t bytes, std::uint64_t* in_force);
   // "wal" when write-ahead logging is in force.
   std::string journal_mode() const;
+  // The bytes of the pages in use (the file's pages less its free ones): what the
+  // --max-database-bytes quota counts, and what deleting jobs frees.
+  Status UsedBytes(std::uint64_t* bytes);
+  // For SnapshotStore: the last snapshots stored on this connection.
+  SnapshotCache& snapshot_cache() { return snapshot_cache_; }
 
  private:
   Database(sqlite3* db, std::filesystem::path path) : db_(db), path_(std::move(path)) {}
@@ -52,6 +58,7 @@ class Database {
   sqlite3* db_ = nullptr;
   std::filesystem::path path_;
   int schema_version_ = 0;
+  SnapshotCache snapshot_cache_;
 };
 
 }  // namespace wheelwear::storage

@@ -108,7 +108,35 @@ constexpr std::string_view kV3 = R"sql(
 ALTER TABLE executor_jobs ADD COLUMN attempt INTEGER NOT NULL DEFAULT 1;
 )sql";
 
-constexpr std::array<std::string_view, 3> kMigrations = {kV1, kV2, kV3};
+// Version 4: snapshots stored once (the events refer to them) and compactly
+// (storage/codec.h), in a rowid table: WITHOUT ROWID keeps about 1 kB of a row in its
+// page and gives each longer one an overflow page of its own, half of which a 2 kB snapshot
+// leaves empty. History events packed (codec.h). Rows written before keep encoding 0, a
+// serialized message. And the bytes each job has stored, for its quota.
+constexpr std::string_view kV4 = R"sql(
+CREATE TABLE profile_snapshots_v4 (
+  job_id           TEXT NOT NULL REFERENCES jobs (job_id) ON DELETE CASCADE,
+  wheel            TEXT NOT NULL CHECK (wheel IN ('LF', 'RF', 'LR', 'RR')),
+  sequence         INTEGER NOT NULL CHECK (sequence >= 0),
+  simulated_time_s REAL NOT NULL,
+  distance_m       REAL NOT NULL,
+  wear_volume_m3   REAL NOT NULL,
+  encoding         INTEGER NOT NULL DEFAULT 0 CHECK (encoding IN (0, 1, 2)),
+  points           BLOB NOT NULL,
+  UNIQUE (job_id, wheel, sequence)
+);
+INSERT INTO profile_snapshots_v4 (job_id, wheel, sequence, simulated_time_s, distance_m,
+                                  wear_volume_m3, points)
+  SELECT job_id, wheel, sequence, simulated_time_s, distance_m, wear_volume_m3, points
+  FROM profile_snapshots;
+DROP TABLE profile_snapshots;
+ALTER TABLE profile_snapshots_v4 RENAME TO profile_snapshots;
+CREATE INDEX profile_snapshots_by_distance ON profile_snapshots (job_id, wheel, distance_m);
+ALTER TABLE job_events ADD COLUMN encoding INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN stored_bytes INTEGER NOT NULL DEFAULT 0;
+)sql";
+
+constexpr std::array<std::string_view, 4> kMigrations = {kV1, kV2, kV3, kV4};
 
 }  // namespace
 

@@ -14,6 +14,11 @@ namespace wheelwear::storage {
 // The Status of a failed SQLite call, with what was being done and SQLite's message.
 Status SqliteStatus(sqlite3* db, int rc, const std::string& what);
 
+// kCorruption: a stored `what` ("job j1") does not parse.
+inline Status NotParsed(const std::string& what) {
+  return Status::Error(Status::Code::kCorruption, "stored " + what + " does not parse");
+}
+
 class Statement {
  public:
   Statement(sqlite3* db, const char* sql);

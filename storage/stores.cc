@@ -8,7 +8,6 @@ namespace wheelwear::storage {
 namespace {
 
 using wheelwear::v1::Job;
-using wheelwear::v1::JobEvent;
 using wheelwear::v1::JobState;
 
 std::string Hash(const wheelwear::v1::Profile& p) {
@@ -29,27 +28,6 @@ std::string Hash(const wheelwear::v1::Profile& p) {
 
 const char* KindText(wheelwear::v1::ProfileKind k) {
   return k == wheelwear::v1::PROFILE_KIND_RAIL ? "rail" : "wheel";
-}
-
-const char* EventType(const JobEvent& e) {
-  switch (e.event_case()) {
-    case JobEvent::kProgress:
-      return "progress";
-    case JobEvent::kSnapshot:
-      return "snapshot";
-    case JobEvent::kHistory:
-      return "history";
-    case JobEvent::kState:
-      return "state";
-    case JobEvent::kResult:
-      return "result";
-    default:
-      return "other";
-  }
-}
-
-Status Corrupt(const std::string& what) {
-  return Status::Error(Status::Code::kCorruption, "stored " + what + " does not parse");
 }
 
 // A QUEUED job with its labels; the caller holds a transaction.
@@ -142,7 +120,7 @@ Status ProfileStore::Get(const std::string& name, wheelwear::v1::Profile* out) {
   const int rc = st.Step();
   if (rc == SQLITE_DONE) return Status::Error(Status::Code::kNotFound, "no profile named " + name);
   if (rc != SQLITE_ROW) return SqliteStatus(db_->handle(), rc, "reading profile " + name);
-  if (!out->ParseFromString(st.Blob(0))) return Corrupt("profile " + name);
+  if (!out->ParseFromString(st.Blob(0))) return NotParsed("profile " + name);
   return Status::Ok();
 }
 
@@ -213,18 +191,19 @@ void SetTime(std::int64_t ms, google::protobuf::Timestamp* t) {
 
 constexpr const char* kJobColumns =
     "job_id, client_request_id, state, spec, error, progress, created_at_ms, started_at_ms, "
-    "finished_at_ms";
+    "finished_at_ms, stored_bytes";
 
 Status ReadJob(sqlite3* db, Statement& st, Job* job) {
   job->set_job_id(st.Text(0));
   job->set_client_request_id(st.Text(1));
   job->set_state(StateOf(st.Text(2)));
-  if (!job->mutable_spec()->ParseFromString(st.Blob(3))) return Corrupt("job " + job->job_id());
+  if (!job->mutable_spec()->ParseFromString(st.Blob(3))) return NotParsed("job " + job->job_id());
   job->set_error(st.Text(4));
   job->set_progress(st.Double(5));
   SetTime(st.Int(6), job->mutable_created_at());
   if (!st.IsNull(7)) SetTime(st.Int(7), job->mutable_started_at());
   if (!st.IsNull(8)) SetTime(st.Int(8), job->mutable_finished_at());
+  job->set_stored_bytes(static_cast<std::uint64_t>(st.Int(9)));
   Statement l(db, "SELECT key, value FROM job_labels WHERE job_id = ?");
   l.Bind(1, job->job_id());
   while (l.Step() == SQLITE_ROW) (*job->mutable_labels())[l.Text(0)] = l.Text(1);
@@ -305,6 +284,16 @@ Status JobStore::List(const JobFilter& f, std::vector<Job>* out) {
   return rc == SQLITE_DONE ? Status::Ok() : SqliteStatus(db_->handle(), rc, "listing jobs");
 }
 
+Status JobStore::StoredBytes(const std::string& job_id, std::int64_t* bytes) {
+  Statement st(db_->handle(), "SELECT stored_bytes FROM jobs WHERE job_id = ?");
+  st.Bind(1, job_id);
+  const int rc = st.Step();
+  if (rc == SQLITE_DONE) return Status::Error(Status::Code::kNotFound, "no job " + job_id);
+  if (rc != SQLITE_ROW) return SqliteStatus(db_->handle(), rc, "reading job " + job_id);
+  *bytes = st.Int(0);
+  return Status::Ok();
+}
+
 Status JobStore::CountByState(std::map<std::string, std::uint32_t>* out) {
   Statement st(db_->handle(), "SELECT state, count(*) FROM jobs GROUP BY state");
   int rc;
@@ -322,104 +311,7 @@ Status JobStore::Delete(const std::string& job_id) {
   return Status::Ok();
 }
 
-// --- events ---
-
-Status EventLog::Append(const std::string& job_id, const std::vector<JobEvent>& events) {
-  return db_->Transaction("appending events of " + job_id, [&]() -> Status {
-    Statement st(db_->handle(),
-                 "INSERT INTO job_events (job_id, seq, type, event) VALUES (?,?,?,?)");
-    if (!st.prepared().ok()) return st.prepared();
-    for (const JobEvent& e : events) {
-      st.Reset();
-      st.Bind(1, job_id)
-          .Bind(2, static_cast<std::int64_t>(e.seq()))
-          .Bind(3, EventType(e))
-          .BindBlob(4, e.SerializeAsString());
-      if (Status s = st.Run("appending event " + std::to_string(e.seq()) + " of " + job_id);
-          !s.ok()) {
-        return s;
-      }
-    }
-    return Status::Ok();
-  });
-}
-
-Status EventLog::ReadAfter(const std::string& job_id, std::uint64_t after, int limit,
-                           std::vector<JobEvent>* out) {
-  Statement st(db_->handle(),
-               "SELECT event FROM job_events WHERE job_id = ? AND seq > ? ORDER BY seq LIMIT ?");
-  if (!st.prepared().ok()) return st.prepared();
-  st.Bind(1, job_id)
-      .Bind(2, static_cast<std::int64_t>(after))
-      .Bind(3, static_cast<std::int64_t>(limit));
-  int rc;
-  while ((rc = st.Step()) == SQLITE_ROW) {
-    JobEvent e;
-    if (!e.ParseFromString(st.Blob(0))) return Corrupt("event of " + job_id);
-    out->push_back(std::move(e));
-  }
-  return rc == SQLITE_DONE ? Status::Ok() : SqliteStatus(db_->handle(), rc, "reading events");
-}
-
-Status EventLog::ReadOfType(const std::string& job_id, const std::string& type,
-                            std::vector<JobEvent>* out) {
-  Statement st(db_->handle(),
-               "SELECT event FROM job_events WHERE job_id = ? AND type = ? ORDER BY seq");
-  st.Bind(1, job_id).Bind(2, type);
-  int rc;
-  while ((rc = st.Step()) == SQLITE_ROW) {
-    JobEvent e;
-    if (!e.ParseFromString(st.Blob(0))) return Corrupt("event of " + job_id);
-    out->push_back(std::move(e));
-  }
-  return rc == SQLITE_DONE ? Status::Ok()
-                           : SqliteStatus(db_->handle(), rc, "reading events of " + job_id);
-}
-
-Status EventLog::LastSeq(const std::string& job_id, std::uint64_t* seq) {
-  Statement st(db_->handle(), "SELECT COALESCE(MAX(seq), 0) FROM job_events WHERE job_id = ?");
-  st.Bind(1, job_id);
-  if (st.Step() != SQLITE_ROW) return SqliteStatus(db_->handle(), SQLITE_ERROR, "reading events");
-  *seq = static_cast<std::uint64_t>(st.Int(0));
-  return Status::Ok();
-}
-
-// --- snapshots, results, checkpoints ---
-
-Status SnapshotStore::Put(const std::string& job_id, const wheelwear::v1::ProfileSnapshot& s) {
-  Statement st(db_->handle(),
-               "INSERT INTO profile_snapshots (job_id, wheel, sequence, simulated_time_s, "
-               "distance_m, wear_volume_m3, points) VALUES (?,?,?,?,?,?,?)");
-  st.Bind(1, job_id)
-      .Bind(2, WheelName(s.wheel()))
-      .Bind(3, static_cast<std::int64_t>(s.sequence()))
-      .Bind(4, s.simulated_time_s())
-      .Bind(5, s.distance_m())
-      .Bind(6, s.wear_volume_m3())
-      .BindBlob(7, s.SerializeAsString());
-  return st.Run("storing a snapshot of " + job_id);
-}
-
-Status SnapshotStore::History(const std::string& job_id, wheelwear::v1::Wheel wheel,
-                              double min_distance_m, double max_distance_m,
-                              std::vector<wheelwear::v1::ProfileSnapshot>* out) {
-  Statement st(db_->handle(),
-               "SELECT points FROM profile_snapshots WHERE job_id = ? AND wheel = ? AND "
-               "distance_m >= ? AND (? <= 0 OR distance_m <= ?) ORDER BY sequence");
-  if (!st.prepared().ok()) return st.prepared();
-  st.Bind(1, job_id)
-      .Bind(2, WheelName(wheel))
-      .Bind(3, min_distance_m)
-      .Bind(4, max_distance_m)
-      .Bind(5, max_distance_m);
-  int rc;
-  while ((rc = st.Step()) == SQLITE_ROW) {
-    wheelwear::v1::ProfileSnapshot s;
-    if (!s.ParseFromString(st.Blob(0))) return Corrupt("snapshot of " + job_id);
-    out->push_back(std::move(s));
-  }
-  return rc == SQLITE_DONE ? Status::Ok() : SqliteStatus(db_->handle(), rc, "reading history");
-}
+// --- results, checkpoints ---
 
 Status ResultStore::Put(const std::string& job_id, const wheelwear::v1::Result& r) {
   Statement st(db_->handle(), "INSERT OR REPLACE INTO results (job_id, result) VALUES (?,?)");
@@ -433,7 +325,7 @@ Status ResultStore::Get(const std::string& job_id, wheelwear::v1::Result* out) {
   const int rc = st.Step();
   if (rc == SQLITE_DONE) return Status::Error(Status::Code::kNotFound, "no result for " + job_id);
   if (rc != SQLITE_ROW) return SqliteStatus(db_->handle(), rc, "reading the result of " + job_id);
-  if (!out->ParseFromString(st.Blob(0))) return Corrupt("result of " + job_id);
+  if (!out->ParseFromString(st.Blob(0))) return NotParsed("result of " + job_id);
   return Status::Ok();
 }
 
@@ -516,7 +408,7 @@ Status SweepStore::Get(const std::string& sweep_id, wheelwear::v1::SubmitSweepRe
   const int rc = st.Step();
   if (rc == SQLITE_DONE) return Status::Error(Status::Code::kNotFound, "no sweep " + sweep_id);
   if (rc != SQLITE_ROW) return SqliteStatus(db_->handle(), rc, "reading sweep " + sweep_id);
-  if (!request->ParseFromString(st.Blob(0))) return Corrupt("sweep " + sweep_id);
+  if (!request->ParseFromString(st.Blob(0))) return NotParsed("sweep " + sweep_id);
   *created_at_ms = st.Int(1);
   Statement j(db_->handle(), "SELECT job_id FROM sweep_jobs WHERE sweep_id = ? ORDER BY position");
   j.Bind(1, sweep_id);

@@ -53,6 +53,8 @@ class JobStore {
   Status List(const JobFilter& filter, std::vector<wheelwear::v1::Job>* out);
   // How many jobs are in each state ("QUEUED" -> n).
   Status CountByState(std::map<std::string, std::uint32_t>* out);
+  // The bytes of the job's stored events and snapshots (Job.stored_bytes).
+  Status StoredBytes(const std::string& job_id, std::int64_t* bytes);
   // Deletes the job and, by cascade, its events, snapshots, result and checkpoint.
   Status Delete(const std::string& job_id);
 
@@ -63,13 +65,16 @@ class JobStore {
 class EventLog {
  public:
   explicit EventLog(Database* db) : db_(db) {}
-  // Appends events of one job (their seq set, increasing) in one transaction.
+  // Appends events of one job (their seq set, increasing) in one transaction. A snapshot event's
+  // points are stored once, in the SnapshotStore; the event refers to them by wheel and
+  // sequence. The bytes stored are added to the job's `stored_bytes`.
   Status Append(const std::string& job_id, const std::vector<wheelwear::v1::JobEvent>& events);
-  // Events with seq > after_seq, in order, at most `limit`.
+  // Events with seq > after_seq, in order, at most `limit`; snapshot events with their points
+  // unless `with_points` is false.
   Status ReadAfter(const std::string& job_id, std::uint64_t after_seq, int limit,
-                   std::vector<wheelwear::v1::JobEvent>* out);
+                   std::vector<wheelwear::v1::JobEvent>* out, bool with_points = true);
   Status LastSeq(const std::string& job_id, std::uint64_t* seq);
-  // Every event of one type ("history", "snapshot", ...), in order.
+  // Every event of one type ("history", "snapshot", ...), in order, with their points.
   Status ReadOfType(const std::string& job_id, const std::string& type,
                     std::vector<wheelwear::v1::JobEvent>* out);
 
@@ -77,10 +82,14 @@ class EventLog {
   Database* db_;
 };
 
+// A job's profile snapshots, each wheel's as the change against its previous one
+// (storage/codec.h); they read back exactly.
 class SnapshotStore {
  public:
   explicit SnapshotStore(Database* db) : db_(db) {}
-  Status Put(const std::string& job_id, const wheelwear::v1::ProfileSnapshot& s);
+  // `stored_bytes`, when given, is set to the size of what was stored.
+  Status Put(const std::string& job_id, const wheelwear::v1::ProfileSnapshot& s,
+             std::int64_t* stored_bytes = nullptr);
   // A wheel's consecutive profiles, by sequence; within [min, max] distance (max 0: no bound).
   Status History(const std::string& job_id, wheelwear::v1::Wheel wheel, double min_distance_m,
                  double max_distance_m, std::vector<wheelwear::v1::ProfileSnapshot>* out);

@@ -1040,13 +1040,11 @@ class FullDiskTest : public JobsTest {
     }
     return b;
   }
+  // Deletes job A with `wheelwear delete`.
   void FreeSpace() {
-    grpc::ClientContext context;
-    v1::DeleteJobRequest r;
-    r.set_job_id(job_a_);
-    v1::DeleteJobResponse response;
-    const grpc::Status s = stub_->DeleteJob(&context, r, &response);
-    ASSERT_TRUE(s.ok()) << s.error_message();
+    const auto deleted = Cli({"delete", job_a_});
+    ASSERT_EQ(deleted.exit_code, 0) << deleted.err;
+    EXPECT_EQ(deleted.out, job_a_ + " deleted\n");
   }
   void ExpectEveryEventOnce(const std::vector<v1::JobEvent>& events) {
     for (size_t i = 0; i < events.size(); ++i) EXPECT_EQ(events[i].seq(), i + 1);
@@ -1079,6 +1077,20 @@ TEST_F(FullDiskTest, HoldsTheEventsUntilSpaceIsFreed) {
   ASSERT_TRUE(stub_->GetJob(&get, request, &job).ok());
   EXPECT_EQ(job.state(), v1::JOB_STATE_RUNNING);
   EXPECT_THAT(Slurp(daemon_->log_path()), HasSubstr("storage full: "));
+  // New jobs are refused meanwhile, saying how to free space; nothing is stored of them.
+  grpc::ClientContext submit;
+  v1::SubmitJobRequest refused;
+  *refused.mutable_spec() = spec_;
+  v1::Job none;
+  const grpc::Status no = stub_->SubmitJob(&submit, refused, &none);
+  EXPECT_EQ(no.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(no.error_message(), HasSubstr("storage full, no new jobs until space is freed"));
+  EXPECT_THAT(no.error_message(), HasSubstr("wheelwear delete"));
+  const auto cli_refused = Cli({"submit", kQuickstart});
+  EXPECT_EQ(cli_refused.exit_code, 3);
+  EXPECT_THAT(cli_refused.err, HasSubstr("is at a limit: storage full"));
+  const std::uint64_t full_bytes = s.at("database_bytes").get<std::uint64_t>();
+  EXPECT_GT(full_bytes, 0u);
 
   FreeSpace();
   const auto events = WatchAll(b);
@@ -1089,6 +1101,8 @@ TEST_F(FullDiskTest, HoldsTheEventsUntilSpaceIsFreed) {
   const auto after = nlohmann::json::parse(Cli({"status", "--json"}).out);
   EXPECT_EQ(after.at("storage_fault"), "");
   EXPECT_EQ(after.at("writer").at("dropped"), 0);
+  // Deleting A freed its pages for B, and more: B (the same case) takes what A took.
+  EXPECT_LT(after.at("database_bytes").get<std::uint64_t>(), full_bytes);
   EXPECT_EQ(Cli({"health"}).out, "SERVING\n");
 }
 
@@ -1106,6 +1120,34 @@ TEST_F(FullDiskTest, FailsTheJobWithTheReasonAfterTheTimeout) {
   EXPECT_THAT(events.back().state().reason(), HasSubstr("storage full for more than 1 s"));
   ExpectEveryEventOnce(events);
   EXPECT_EQ(Cli({"health"}).out, "SERVING\n");
+}
+
+// A job that stores more than --max-job-bytes fails with the reason, at most one event past its
+// quota; the daemon and other jobs go on.
+TEST_F(JobsTest, AJobPastItsStorageQuotaFailsWithTheReason) {
+  ASSERT_EQ(daemon_->Stop(SIGTERM, std::chrono::seconds(10)), 0);
+  constexpr std::uint64_t kQuota = 300000;  // a 0.5 s run stores about 120 kB, a 4 s one 1.4 MB
+  Start({"--workers", "1", "--max-job-bytes", std::to_string(kQuota)});
+  v1::JobSpec spec = QuickstartSpec();
+  spec.set_simulated_time_s(4);
+  const std::string id = Submit(spec).job_id();
+  const auto events = WatchAll(id);
+  ASSERT_FALSE(events.empty());
+  ASSERT_TRUE(events.back().has_state());
+  EXPECT_EQ(events.back().state().state(), v1::JOB_STATE_FAILED);
+  EXPECT_THAT(events.back().state().reason(), HasSubstr("storage quota reached"));
+  EXPECT_THAT(events.back().state().reason(), HasSubstr("--max-job-bytes 300000"));
+  for (size_t i = 0; i < events.size(); ++i) EXPECT_EQ(events[i].seq(), i + 1);
+  const auto shown = nlohmann::json::parse(Cli({"show", id, "--json"}).out);
+  const auto stored = shown.at("stored_bytes").get<std::uint64_t>();
+  EXPECT_GT(stored, kQuota);
+  EXPECT_LT(stored, kQuota + 40000) << "more than one event past the quota";
+  EXPECT_EQ(nlohmann::json::parse(Cli({"status", "--json"}).out).at("limits").at("max_job_bytes"),
+            kQuota);
+  // A job within the quota runs to its end.
+  spec.set_simulated_time_s(0.5);
+  const std::string small = Submit(spec).job_id();
+  EXPECT_EQ(WatchAll(small).back().state().state(), v1::JOB_STATE_SUCCEEDED);
 }
 
 // `wheelwear watch` outlives a restart of the daemon: the stream drops, the CLI retries with a

@@ -22,6 +22,8 @@ wheelwear_add_test(storage_stores_test SOURCES storage_stores_test.cc
 wheelwear_add_test(slurm_parse_test SOURCES slurm_test.cc LIBS wheelwear_server LABELS unit)
 wheelwear_add_test(server_auth_test SOURCES server_auth_test.cc LIBS wheelwear_server wheelwear_base
   LABELS unit-threads)
+wheelwear_add_test(storage_codec_test SOURCES storage_codec_test.cc
+  LIBS wheelwear_storage SQLite::SQLite3 LABELS unit)
 wheelwear_add_test(storage_crash_test SOURCES storage_crash_test.cc
   LIBS wheelwear_storage SQLite::SQLite3 LABELS unit-threads)
 wheelwear_add_test(storage_writer_test SOURCES storage_writer_test.cc

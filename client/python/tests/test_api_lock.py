@@ -89,12 +89,12 @@ class ApiLockTest(unittest.TestCase):
 
     def test_an_addition_is_compatible_but_must_be_recorded(self):
         s = load()
-        message(s, "Job").field.add(name="owner", number=11,
+        message(s, "Job").field.add(name="owner", number=99,
                                     type=descriptor_pb2.FieldDescriptorProto.TYPE_STRING,
                                     label=descriptor_pb2.FieldDescriptorProto.LABEL_OPTIONAL)
         problems, added = self.check(s)
         self.assertEqual(problems, [])
-        self.assertEqual(added, ["field wheelwear.v1.Job 11 = string owner"])
+        self.assertEqual(added, ["field wheelwear.v1.Job 99 = string owner"])
 
 
 if __name__ == "__main__":
