@@ -117,6 +117,9 @@ grpc::Status JobManager::Events(const std::string& job_id, std::uint64_t after,
                                 std::chrono::milliseconds wait, bool light,
                                 std::vector<EventPtr>* events, bool* ended) {
   constexpr size_t kMaxEvents = 500;
+  // What one batch read from storage holds at most: a watcher far behind a wear job holds 1 MiB
+  // of copies, not 500 profiles (the recent events in memory are shared, not copied).
+  constexpr size_t kMaxStoredBytes = 1 << 20;
   *ended = false;
   const auto deadline = std::chrono::steady_clock::now() + wait;
   while (true) {
@@ -134,7 +137,7 @@ grpc::Status JobManager::Events(const std::string& job_id, std::uint64_t after,
         }
         if (storage::Status s = storage::EventLog(reading.db())
                                     .ReadAfter(job_id, after, kMaxEvents, &stored,
-                                               /*with_points=*/!light);
+                                               /*with_points=*/!light, kMaxStoredBytes);
             !s.ok()) {
           return StorageToGrpc(s);
         }

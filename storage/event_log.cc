@@ -1,6 +1,7 @@
 // The event log and the profile snapshots it refers to (stores.h): each snapshot's points are
 // stored once, in profile_snapshots, as the change against the wheel's previous one.
 #include <functional>
+#include <limits>
 #include <map>
 #include <utility>
 
@@ -171,43 +172,40 @@ class SnapshotDecoder {
   std::map<std::string, std::pair<std::int64_t, ProfilePoints>> last_;
 };
 
-// Fills the points of the snapshot events that refer to stored ones.
-Status WithPoints(sqlite3* db, const std::string& job_id, std::vector<JobEvent>* events,
-                  size_t first) {
-  SnapshotDecoder decoder(db, job_id);
-  for (size_t i = first; i < events->size(); ++i) {
-    JobEvent& e = (*events)[i];
-    if (!e.has_snapshot() || HasPoints(e.snapshot())) continue;  // an old event carries its own
-    const ProfilePoints* points = nullptr;
-    if (Status s =
-            decoder.Points(WheelName(e.snapshot().wheel()), e.snapshot().sequence(), &points);
-        !s.ok()) {
-      return s;
-    }
-    SetPoints(*points, e.mutable_snapshot());
-  }
-  return Status::Ok();
-}
-
+// Reads the events `sql` selects (columns encoding, event), each snapshot event with the points
+// it refers to when `with_points`, until their size reaches `max_bytes` (one at least).
 Status ReadEvents(Database* db, const char* sql, const std::string& job_id,
-                  const std::function<void(Statement&)>& bind, bool with_points,
+                  const std::function<void(Statement&)>& bind, bool with_points, size_t max_bytes,
                   std::vector<JobEvent>* out) {
   Statement st(db->handle(), sql);
   if (!st.prepared().ok()) return st.prepared();
   bind(st);
-  const size_t first = out->size();
+  SnapshotDecoder decoder(db->handle(), job_id);
+  size_t bytes = 0;
   int rc;
-  while ((rc = st.Step()) == SQLITE_ROW) {
+  while (bytes < max_bytes && (rc = st.Step()) == SQLITE_ROW) {
     JobEvent e;
     if (Status s = DecodeEvent(static_cast<EventEncoding>(st.Int(0)), st.Blob(1),
                                "event of " + job_id, &e);
         !s.ok()) {
       return s;
     }
+    // An event of schema version 3 carries its own points.
+    if (with_points && e.has_snapshot() && !HasPoints(e.snapshot())) {
+      const ProfilePoints* points = nullptr;
+      if (Status s =
+              decoder.Points(WheelName(e.snapshot().wheel()), e.snapshot().sequence(), &points);
+          !s.ok()) {
+        return s;
+      }
+      SetPoints(*points, e.mutable_snapshot());
+    }
+    bytes += e.ByteSizeLong();
     out->push_back(std::move(e));
   }
-  if (rc != SQLITE_DONE) return SqliteStatus(db->handle(), rc, "reading events of " + job_id);
-  return with_points ? WithPoints(db->handle(), job_id, out, first) : Status::Ok();
+  if (bytes >= max_bytes) return Status::Ok();
+  return rc == SQLITE_DONE ? Status::Ok()
+                           : SqliteStatus(db->handle(), rc, "reading events of " + job_id);
 }
 
 }  // namespace
@@ -256,7 +254,7 @@ Status EventLog::Append(const std::string& job_id, const std::vector<JobEvent>& 
 }
 
 Status EventLog::ReadAfter(const std::string& job_id, std::uint64_t after, int limit,
-                           std::vector<JobEvent>* out, bool with_points) {
+                           std::vector<JobEvent>* out, bool with_points, size_t max_bytes) {
   return ReadEvents(
       db_,
       "SELECT encoding, event FROM job_events WHERE job_id = ? AND seq > ? ORDER BY seq LIMIT ?",
@@ -266,14 +264,15 @@ Status EventLog::ReadAfter(const std::string& job_id, std::uint64_t after, int l
             .Bind(2, static_cast<std::int64_t>(after))
             .Bind(3, static_cast<std::int64_t>(limit));
       },
-      with_points, out);
+      with_points, max_bytes, out);
 }
 
 Status EventLog::ReadOfType(const std::string& job_id, const std::string& type,
                             std::vector<JobEvent>* out) {
   return ReadEvents(
       db_, "SELECT encoding, event FROM job_events WHERE job_id = ? AND type = ? ORDER BY seq",
-      job_id, [&](Statement& st) { st.Bind(1, job_id).Bind(2, type); }, true, out);
+      job_id, [&](Statement& st) { st.Bind(1, job_id).Bind(2, type); }, true,
+      std::numeric_limits<size_t>::max(), out);
 }
 
 Status EventLog::LastSeq(const std::string& job_id, std::uint64_t* seq) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -69,10 +70,11 @@ class EventLog {
   // points are stored once, in the SnapshotStore; the event refers to them by wheel and
   // sequence. The bytes stored are added to the job's `stored_bytes`.
   Status Append(const std::string& job_id, const std::vector<wheelwear::v1::JobEvent>& events);
-  // Events with seq > after_seq, in order, at most `limit`; snapshot events with their points
-  // unless `with_points` is false.
+  // Events with seq > after_seq, in order, at most `limit` and, past the first, no more once
+  // they reach `max_bytes`; snapshot events with their points unless `with_points` is false.
   Status ReadAfter(const std::string& job_id, std::uint64_t after_seq, int limit,
-                   std::vector<wheelwear::v1::JobEvent>* out, bool with_points = true);
+                   std::vector<wheelwear::v1::JobEvent>* out, bool with_points = true,
+                   size_t max_bytes = std::numeric_limits<size_t>::max());
   Status LastSeq(const std::string& job_id, std::uint64_t* seq);
   // Every event of one type ("history", "snapshot", ...), in order, with their points.
   Status ReadOfType(const std::string& job_id, const std::string& type,

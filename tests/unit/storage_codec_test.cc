@@ -233,6 +233,15 @@ TEST_F(SnapshotStores, AWornRunReadsBackExactlyFromEveryPlace) {
       ASSERT_TRUE(EventLog(db_.get()).ReadAfter("j1", after, 50, &events, false).ok());
       EXPECT_EQ(events[0].snapshot().z_m_size(), 0);
     }
+    // A batch bounded by bytes (a watcher far behind holds that much, not `limit` profiles):
+    // it stops at the first event that reaches the bound, and the next read goes on from there.
+    std::vector<v1::JobEvent> bounded;
+    ASSERT_TRUE(EventLog(db_.get()).ReadAfter("j1", 0, 500, &bounded, true, 100000).ok());
+    size_t bytes = 0;
+    for (size_t i = 0; i + 1 < bounded.size(); ++i) bytes += bounded[i].ByteSizeLong();
+    EXPECT_LT(bytes, 100000u);
+    EXPECT_GE(bytes + bounded.back().ByteSizeLong(), 100000u);
+    EXPECT_EQ(bounded.size(), 100000 / (16 * 1400) + 1);  // 22.4 kB each
     db_.reset();
     Open();
   }
