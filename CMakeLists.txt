@@ -13,6 +13,9 @@ option(WHEELWEAR_BUILD_TESTS "Build the test suites" ON)
 option(WHEELWEAR_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 option(WHEELWEAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WHEELWEAR_TSAN "Build with ThreadSanitizer" OFF)
+# Clang only: everything compiled with libFuzzer's coverage, ASan and UBSan, and fuzz/'s targets
+# linked with libFuzzer (scripts/test.sh --fuzz builds and runs those alone).
+option(WHEELWEAR_FUZZ "Build the fuzz targets with libFuzzer" OFF)
 # OFF by default: a compiler's false positive must never stop a user's build; the test script
 # and CI turn it on.
 option(WHEELWEAR_WERROR "Treat warnings in project code as errors" OFF)
@@ -53,6 +56,14 @@ if(WHEELWEAR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(WHEELWEAR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "WHEELWEAR_FUZZ needs Clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # The layers, lowest first; each folder holds one library target and depends only on those above it.
 add_subdirectory(base)      # wheelwear_base: POSIX helpers (running a command)
@@ -62,6 +73,7 @@ add_subdirectory(storage)   # wheelwear_storage: SQLite, knows proto messages
 add_subdirectory(jobspec)   # wheelwear_jobspec: JobSpec / case files to simulation cases
 add_subdirectory(server)    # wheelwear_server + wheelweard
 add_subdirectory(client)    # wheelwear_client + wheelwear
+add_subdirectory(fuzz)      # a fuzz target per parser of outside input (no library)
 
 if(WHEELWEAR_BUILD_TESTS)
   find_package(GTest REQUIRED)

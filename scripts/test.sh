@@ -3,6 +3,9 @@
 #   scripts/test.sh             GCC, release build with debug info, in build/
 #   scripts/test.sh --sanitize  GCC, AddressSanitizer + UndefinedBehaviorSanitizer, in build-asan/
 #   scripts/test.sh --clang     Clang 14, Release, in build-clang/
+#   scripts/test.sh --fuzz      Clang 14, libFuzzer with ASan and UBSan, in build-fuzz/: the fuzz
+#                               targets (fuzz/), each run over its seed corpus and regressions,
+#                               then fuzzed for WHEELWEAR_FUZZ_SECONDS (default 20)
 #   scripts/test.sh --tsan      GCC, ThreadSanitizer, in build-tsan/: the tests labelled
 #                               "threads" (the lifecycle, hub, executors and storage in process;
 #                               Debian's gRPC and Abseil are not instrumented, so the daemon's
@@ -14,19 +17,26 @@ root=$(pwd)
 
 sanitize=OFF
 tsan=OFF
+fuzz=OFF
 build_dir=build
 build_type=RelWithDebInfo
 compilers=()
 case "${1:-}" in
   --sanitize) sanitize=ON; build_dir=build-asan ;;
   --tsan) tsan=ON; build_dir=build-tsan ;;
+  --fuzz)
+    fuzz=ON
+    build_dir=build-fuzz
+    build_type=RelWithDebInfo
+    compilers=(-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14)
+    ;;
   --clang)
     build_dir=build-clang
     build_type=Release
     compilers=(-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14)
     ;;
   "") ;;
-  *) echo "usage: scripts/test.sh [--sanitize | --clang | --tsan]" >&2; exit 2 ;;
+  *) echo "usage: scripts/test.sh [--sanitize | --clang | --tsan | --fuzz]" >&2; exit 2 ;;
 esac
 
 ./scripts/bootstrap.sh
@@ -35,8 +45,14 @@ esac
 # Let ccache hit across checkouts in other folders (CI clones elsewhere).
 export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=1
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" "${compilers[@]}" \
-  -DWHEELWEAR_SANITIZE="$sanitize" -DWHEELWEAR_TSAN="$tsan" -DWHEELWEAR_WERROR=ON \
-  -DWHEELWEAR_BUILD_BENCH=ON -DWHEELWEAR_REQUIRE_PYTHON=ON
+  -DWHEELWEAR_SANITIZE="$sanitize" -DWHEELWEAR_TSAN="$tsan" -DWHEELWEAR_FUZZ="$fuzz" \
+  -DWHEELWEAR_WERROR=ON -DWHEELWEAR_BUILD_BENCH=ON -DWHEELWEAR_REQUIRE_PYTHON=ON
+if [ "$fuzz" = ON ]; then
+  cmake --build "$build_dir" -j 2 --target fuzz_all
+  ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir "$build_dir" --output-on-failure -j 2 -L fuzz --no-tests=error
+  exit 0
+fi
 if [ "$tsan" = ON ]; then
   targets=(storage_database_test storage_stores_test storage_crash_test storage_writer_test
            event_hub_test server_pieces_test job_manager_test server_auth_test)

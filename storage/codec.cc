@@ -64,6 +64,11 @@ Status UnpackWords(std::string_view blob, const std::string& what, std::vector<s
     return Corrupt(what, "word counts of " + std::to_string(n) + " and " + std::to_string(m));
   }
   const size_t bitmap_bytes = (static_cast<size_t>(n) + 7) / 8;
+  // Deflate packs at most 1032 bytes into one: larger counts are damage, refused before the
+  // buffer they would need is allocated.
+  if (bitmap_bytes + 8 * static_cast<size_t>(m) > 1032 * (blob.size() - 8) + 64) {
+    return Corrupt(what, "word counts its bytes cannot hold");
+  }
   thread_local std::string raw;  // reused: a history read decodes hundreds in a row
   raw.resize(bitmap_bytes + 8 * static_cast<size_t>(m));
   uLongf bytes = static_cast<uLongf>(raw.size());

@@ -25,6 +25,8 @@ forbid(storage "grpc|grpcpp|server/|client/")
 # The daemon and the CLI are siblings; the CLI reaches storage only through the daemon.
 forbid(server "client/")
 forbid(client "server/|storage/")
+# The fuzz targets reach the parsers where the daemon and the CLI reach them, not through the CLI.
+forbid(fuzz "client/")
 
 if(bad)
   string(REPLACE ";" "\n" bad "${bad}")
