@@ -21,7 +21,8 @@ CommandResult RunCommand(const std::vector<std::string>& argv,
                          std::chrono::milliseconds timeout = std::chrono::seconds(60),
                          const std::vector<std::string>& extra_env = {});
 
-// waitpid with a deadline: the exit code, or -1 on death by a signal or timeout (then killed).
+// waitpid with a deadline: the exit code, 128 + N on death by signal N (as a shell says it), or
+// -1 on a timeout (the process is then killed).
 int WaitFor(int pid, std::chrono::milliseconds timeout);
 
 }  // namespace wheelwear::base

@@ -81,8 +81,8 @@ class DaemonProcess {
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   pid_t pid() const { return pid_; }
   const std::string& log_path() const { return log_path_; }
-  // Sends `signal` and waits up to `timeout` for the exit; returns the exit code, -1 on timeout
-  // or death by a signal.
+  // Sends `signal` and waits up to `timeout` for the exit; returns the exit code, 128 + N on
+  // death by signal N (a crash at shutdown: 134 SIGABRT, 139 SIGSEGV), -1 on a timeout.
   int Stop(int signal = SIGTERM, std::chrono::milliseconds timeout = std::chrono::seconds(10));
 
  private:
