@@ -8,6 +8,7 @@
 
 #include "sim/contact/fastsim.h"
 #include "sim/contact/hertz.h"
+#include "sim/core/constants.h"
 
 namespace wheelwear::contact {
 
@@ -18,8 +19,8 @@ struct ContactCase {
   double creep_y = 0;
   double spin_per_m = 0;
   // Steel, E = 30e6 psi and nu = 0.3 (docs/model.md): G = E / (2 (1 + nu)).
-  double shear_modulus_pa = 206.8427e9 / 2.6;
-  double poisson_ratio = 0.3;
+  double shear_modulus_pa = constants::kSteelShearModulus_pa;
+  double poisson_ratio = constants::kSteelPoissonRatio;
   int grid_nx = 20;
   int grid_ny = 20;
   TractionBound bound = TractionBound::kParabolic;

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/core/constants.h"
 #include "sim/profile/smooth.h"
 
 namespace wheelwear::geometry {
@@ -30,8 +31,8 @@ struct TrackSetup {
 struct GeometryOptions {
   double max_shift_m = 0.015;
   double shift_step_m = 1e-4;
-  double rail_grid_step_m = 5e-5;            // rail surface table in the track frame
-  double flange_contact_angle_rad = 0.5236;  // 30 deg: contact on the flange
+  double rail_grid_step_m = 5e-5;  // rail surface table in the track frame
+  double flange_contact_angle_rad = constants::kFlangeContactAngle_rad;
   double two_point_gap_m = 1e-4;             // a second local minimum within this gap
   double two_point_min_separation_m = 2e-3;  // ... and this far from the first
   bool flange_onsets = true;                 // refine the flange contact onsets (bisection)

@@ -16,6 +16,8 @@
 #include <string>
 
 #include "sim/contact/fastsim.h"
+#include "sim/core/constants.h"
+#include "sim/core/units.h"
 #include "sim/geometry/wheelset_geometry.h"
 #include "sim/track/alignment.h"
 #include "sim/track/route.h"
@@ -59,11 +61,12 @@ HalfCarParameters EmptyHopperCar();
 HalfCarParameters LoadedHopperCar();
 
 // The load on the rails of one wheelset: half of the half car body plus the truck, N.
-double WheelsetLoadN(const HalfCarParameters& p, double gravity_m_per_s2 = 9.80665);
+double WheelsetLoadN(const HalfCarParameters& p,
+                     double gravity_m_per_s2 = units::kStandardGravity_m_per_s2);
 
 struct ContactMaterial {
-  double youngs_modulus_pa = 206.8427e9;  // 30e6 psi
-  double poisson_ratio = 0.3;
+  double youngs_modulus_pa = constants::kSteelYoungsModulus_pa;
+  double poisson_ratio = constants::kSteelPoissonRatio;
   double shear_modulus_pa() const { return youngs_modulus_pa / (2 * (1 + poisson_ratio)); }
 };
 
@@ -124,7 +127,7 @@ struct HalfCarSetup {
   ContactMaterial material;
   int fastsim_nx = 10;  // the forces' grid at every stage
   int fastsim_ny = 10;
-  double flange_contact_angle_rad = 0.5236;
+  double flange_contact_angle_rad = constants::kFlangeContactAngle_rad;
 };
 
 class HalfCarModel {
