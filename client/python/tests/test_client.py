@@ -50,6 +50,12 @@ class ClientTest(DaemonTestCase):
             self.assertEqual(result[key], expected[key], key)
         self.assertEqual(sorted(result["wheels"]), ["LF", "LR", "RF", "RR"])
         self.assertGreater(result["wheels"]["LF"]["volume_m3"], 0.0)
+        # What it stored, as `show` says; deleting it removes it for both.
+        shown = json.loads(cli(self.d, "show", job.id, "--json").stdout)
+        self.assertGreater(job.stored_bytes, 10000)
+        self.assertEqual(job.stored_bytes, shown["stored_bytes"])
+        job.delete()
+        self.assertEqual(cli(self.d, "show", job.id).returncode, 2)
 
     def test_a_watch_survives_the_daemon_killed_and_restarted(self):
         job = self.client.submit(quickstart(simulated_time_s=8))

@@ -287,6 +287,12 @@ class Job:
         return self._message.error
 
     @property
+    def stored_bytes(self) -> int:
+        """What its events and profiles take in the daemon's database (the --max-job-bytes
+        quota counts it), when last read."""
+        return self._message.stored_bytes
+
+    @property
     def labels(self) -> Dict[str, str]:
         return dict(self._message.labels)
 
@@ -370,6 +376,8 @@ class Job:
         return self
 
     def delete(self) -> None:
+        """Removes the ended job with its events, profiles and result, freeing their space (as
+        `wheelwear delete`); a queued or running one raises (cancel it first)."""
         self._client._unary("DeleteJob", job_pb2.DeleteJobRequest(job_id=self.id))
 
     def result(self) -> Dict[str, Any]:
