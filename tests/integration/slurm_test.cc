@@ -53,8 +53,11 @@ class SlurmTest : public ::testing::Test {
     return Daemon(name, args);
   }
 
+  // A minute for the daemon to answer, not the CLI's 10 s: under a sanitizer on a loaded
+  // 2-core machine a call once went unanswered for longer (a cancel, "connection attempt timed
+  // out before receiving SETTINGS frame").
   static CommandResult Cli(const DaemonProcess& d, std::vector<std::string> args) {
-    args.insert(args.begin(), {WHEELWEAR_BINARY, "--server", d.address()});
+    args.insert(args.begin(), {WHEELWEAR_BINARY, "--server", d.address(), "--timeout", "60"});
     return RunCommand(args, std::chrono::seconds(400));
   }
 
