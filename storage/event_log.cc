@@ -152,8 +152,15 @@ class SnapshotDecoder {
         if (base_wheel == wheel ? b.sequence >= row.sequence : b.sequence != row.sequence) {
           return NotParsed(what + " (its base cannot be one)");
         }
+        // Bases of bases: the writer makes at most one step to another wheel (to a key), so a
+        // deeper chain of them is damage (a cycle, say), refused rather than followed.
+        if (base_wheel != wheel && ++cross_depth_ > 4) {
+          return NotParsed(what + " (a chain of bases across wheels)");
+        }
         const ProfilePoints* base = nullptr;
-        if (Status s = Points(base_wheel, b.sequence, &base); !s.ok()) return s;
+        const Status found = Points(base_wheel, b.sequence, &base);
+        if (base_wheel != wheel) --cross_depth_;
+        if (!found.ok()) return found;
         if (Status s = DecodePoints(row.encoding, row.blob, base, what, &points); !s.ok()) {
           return s;
         }
@@ -170,6 +177,7 @@ class SnapshotDecoder {
   sqlite3* db_;
   std::string job_id_;
   std::map<std::string, std::pair<std::int64_t, ProfilePoints>> last_;
+  int cross_depth_ = 0;
 };
 
 // Reads the events `sql` selects (columns encoding, event), each snapshot event with the points

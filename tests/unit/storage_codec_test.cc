@@ -271,6 +271,28 @@ TEST_F(SnapshotStores, ARolledBackSnapshotDoesNotSpoilTheNext) {
   EXPECT_TRUE(SameBits(Vec(history[2].z_m()), p1.z_m));
 }
 
+// A damaged file whose deltas refer to each other across wheels (LF's first to RF's, RF's to
+// LF's) is corruption, named, not an endless decode.
+TEST_F(SnapshotStores, DeltasThatReferToEachOtherAreCorruption) {
+  const ProfilePoints p = NewProfile(50);
+  for (const auto& [wheel, base] : {std::pair{"LF", 2u}, std::pair{"RF", 1u}}) {
+    const std::string blob = EncodePoints(p, &p, {base, 0});
+    sqlite3_stmt* st = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db_->handle(),
+                                 "INSERT INTO profile_snapshots VALUES ('j1', ?, 0, 0, 0, 0, 2, ?)",
+                                 -1, &st, nullptr),
+              SQLITE_OK);
+    sqlite3_bind_text(st, 1, wheel, -1, SQLITE_STATIC);
+    sqlite3_bind_blob(st, 2, blob.data(), static_cast<int>(blob.size()), SQLITE_TRANSIENT);
+    ASSERT_EQ(sqlite3_step(st), SQLITE_DONE) << sqlite3_errmsg(db_->handle());
+    sqlite3_finalize(st);
+  }
+  std::vector<v1::ProfileSnapshot> history;
+  const Status s = SnapshotStore(db_.get()).History("j1", v1::WHEEL_LF, 0, 0, &history);
+  EXPECT_EQ(s.code(), Status::Code::kCorruption);
+  EXPECT_THAT(s.message(), HasSubstr("of wheel LF of j1"));
+}
+
 // A file of schema version 3, with a snapshot, its event and a history event stored whole as
 // that version stored them, reads back the same after the migration, and grows compactly on.
 TEST_F(SnapshotStores, RowsOfAnEarlierVersionReadBackAfterTheMigration) {
