@@ -286,28 +286,21 @@ void WriteLifeOutputs(const simulation::LifeResult& life, const wheelwear::v1::R
       p.series.push_back({name + " P90", colors[w], {}, {}, true});
     }
   }
-  auto values = [](const profile::WheelMeasures& m) {
-    return std::array<double, 4>{m.flange_height_m, m.flange_thickness_m, m.flange_slope_m,
-                                 m.hollow_m};
-  };
   for (const simulation::LifeStep& step : nominal.steps) {
     csv << step.distance_m / 1e3 << "," << step.wear_step_m << "," << step.error_estimate_m;
     for (int w = 0; w < 4; ++w) {
       const auto& m = step.wheels[w].measures;
       const double nan = std::numeric_limits<double>::quiet_NaN();
-      const double v[4] = {m ? m->flange_height_m : nan, m ? m->flange_thickness_m : nan,
-                           m ? m->flange_slope_m : nan, m ? m->hollow_m : nan};
-      for (const double x : v) csv << "," << x;
+      for (const auto f : profile::kMeasureFields) csv << "," << (m ? (*m).*f : nan);
       csv << "," << step.wheels[w].volume_m3;
       const std::optional<profile::WheelMeasures>* lines[3] = {&m, &step.wheels[w].p10,
                                                                &step.wheels[w].p90};
       for (size_t l = 0; l < 3; ++l) {
         if (!*lines[l]) continue;
-        const auto y = values(**lines[l]);
         for (size_t k = 0; k < 4; ++k) {
           Series& line = figure.panels[k].series[3 * static_cast<size_t>(w) + l];
           line.x.push_back(step.distance_m / 1e3);
-          line.y.push_back(y[k] * 1e3);
+          line.y.push_back((**lines[l]).*profile::kMeasureFields[k] * 1e3);
         }
       }
     }

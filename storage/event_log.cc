@@ -73,15 +73,12 @@ class SnapshotDecoder {
   // `each` (when set).
   Status Range(const std::string& wheel, std::int64_t first, std::int64_t last, const Each& each) {
     const auto known = last_.find(wheel);
-    if (known != last_.end() && known->second.first == first && first == last) {
-      if (each) each(first, known->second.second);
-      return Status::Ok();
-    }
-    // The rows after `from` are read: after the last decoded when it comes before, else from
-    // the last key.
+    // The rows after `from` are read: after the last decoded when it comes at or before
+    // `first`, else from the last key.
     std::int64_t from = 0;
-    if (known != last_.end() && known->second.first < first) {
+    if (known != last_.end() && known->second.first <= first) {
       from = known->second.first;
+      if (from == first && each) each(first, known->second.second);
     } else {
       if (Status s = LastKeyAtOrBefore(wheel, first, &from); !s.ok()) return s;
       from -= 1;

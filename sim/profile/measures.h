@@ -28,6 +28,11 @@ struct WheelMeasures {
   double hollow_m = 0;
 };
 
+// The four measures in one order (Sh, Sd, qR, hollow), for code that treats them alike.
+inline constexpr double WheelMeasures::*kMeasureFields[4] = {
+    &WheelMeasures::flange_height_m, &WheelMeasures::flange_thickness_m,
+    &WheelMeasures::flange_slope_m, &WheelMeasures::hollow_m};
+
 struct MeasureSettings {
   double taping_from_back_m = 0.070;  // EN 13715 wheels; AAR wheels 2.75 in
   double thickness_height_m = 0.010;  // EN 15313; the AAR gauge: 3/8 in

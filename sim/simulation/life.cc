@@ -338,12 +338,11 @@ std::optional<LimitMargin> NearestLimit(const WheelLimits& limits,
                                         const profile::WheelMeasures& m) {
   double g[4];
   Exceedance(limits, m, g);
-  const double values[4] = {m.flange_height_m, m.flange_thickness_m, m.flange_slope_m, m.hollow_m};
   const double limit[4] = {limits.sh_max_m, limits.sd_min_m, limits.qr_min_m, limits.hollow_max_m};
   std::optional<LimitMargin> nearest;
   for (int k = 0; k < 4; ++k) {
     if (std::isnan(g[k]) || (nearest && -g[k] >= nearest->margin_m)) continue;
-    nearest = LimitMargin{kMeasureNames[k], values[k], limit[k], -g[k]};
+    nearest = LimitMargin{kMeasureNames[k], m.*profile::kMeasureFields[k], limit[k], -g[k]};
   }
   return nearest;
 }
@@ -372,11 +371,9 @@ std::optional<profile::WheelMeasures> MeasuresAt(const LifeSample& s, int w, dou
     const auto& mb = b.wheels[w].measures;
     if (!ma || !mb || !(b.distance_m > a.distance_m)) return std::nullopt;
     const double t = std::clamp((d - a.distance_m) / (b.distance_m - a.distance_m), 0.0, 1.0);
-    auto mix = [t](double x, double y) { return x + t * (y - x); };
-    return profile::WheelMeasures{mix(ma->flange_height_m, mb->flange_height_m),
-                                  mix(ma->flange_thickness_m, mb->flange_thickness_m),
-                                  mix(ma->flange_slope_m, mb->flange_slope_m),
-                                  mix(ma->hollow_m, mb->hollow_m)};
+    profile::WheelMeasures m;
+    for (const auto f : profile::kMeasureFields) m.*f = (*ma).*f + t * ((*mb).*f - (*ma).*f);
+    return m;
   }
   if (!s.steps.empty() && d == s.steps[0].distance_m) return s.steps[0].wheels[w].measures;
   return std::nullopt;
@@ -390,20 +387,13 @@ void AddBands(LifeResult* r) {
       for (const LifeSample& s : r->samples) {
         const auto m = MeasuresAt(s, w, step.distance_m);
         if (!m) continue;
-        v[0].push_back(m->flange_height_m);
-        v[1].push_back(m->flange_thickness_m);
-        v[2].push_back(m->flange_slope_m);
-        v[3].push_back(m->hollow_m);
+        for (int k = 0; k < 4; ++k) v[k].push_back((*m).*profile::kMeasureFields[k]);
       }
       if (v[0].empty()) continue;
       profile::WheelMeasures lo, hi;
-      double* los[4] = {&lo.flange_height_m, &lo.flange_thickness_m, &lo.flange_slope_m,
-                        &lo.hollow_m};
-      double* his[4] = {&hi.flange_height_m, &hi.flange_thickness_m, &hi.flange_slope_m,
-                        &hi.hollow_m};
       for (int k = 0; k < 4; ++k) {
-        *los[k] = *Quantile(v[k], 0.1);
-        *his[k] = *Quantile(v[k], 0.9);
+        lo.*profile::kMeasureFields[k] = *Quantile(v[k], 0.1);
+        hi.*profile::kMeasureFields[k] = *Quantile(v[k], 0.9);
       }
       step.wheels[w].p10 = lo;
       step.wheels[w].p90 = hi;

@@ -1141,6 +1141,8 @@ TEST_F(JobsTest, AJobPastItsStorageQuotaFailsWithTheReason) {
   const auto shown = nlohmann::json::parse(Cli({"show", id, "--json"}).out);
   const auto stored = shown.at("stored_bytes").get<std::uint64_t>();
   EXPECT_GT(stored, kQuota);
+  // One event at most past it: the largest a run stores is a history chunk (4096 values, about
+  // 17 kB packed) or a key snapshot (about 16 kB).
   EXPECT_LT(stored, kQuota + 40000) << "more than one event past the quota";
   EXPECT_EQ(nlohmann::json::parse(Cli({"status", "--json"}).out).at("limits").at("max_job_bytes"),
             kQuota);
