@@ -111,11 +111,11 @@ json PointJson(const geometry::SideContact& s) {
             {"flange_contact", s.main.flange_contact},
             {"two_point", s.two_point}};
   if (s.two_point) {
-    j["second"] = {{"rolling_radius_m", s.second.rolling_radius_m},
-                   {"contact_angle_rad", s.second.contact_angle_rad},
-                   {"wheel_y_m", s.second.wheel_y_m},
-                   {"rail_y_m", s.second.rail_y_m},
-                   {"gap_m", s.second.gap_m}};
+    j["second"] = {{"rolling_radius_m", s.others[0].rolling_radius_m},
+                   {"contact_angle_rad", s.others[0].contact_angle_rad},
+                   {"wheel_y_m", s.others[0].wheel_y_m},
+                   {"rail_y_m", s.others[0].rail_y_m},
+                   {"gap_m", s.others[0].gap_m}};
   }
   return j;
 }

@@ -298,6 +298,13 @@ std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const Prof
   const int ny = static_cast<int>(spec.fastsim_grid_ny());
   c.vehicle.fastsim_nx = nx > 0 ? nx : 10;
   c.vehicle.fastsim_ny = ny > 0 ? ny : 10;
+  if (spec.contact_patches_per_wheel() > static_cast<unsigned>(geometry::kMaxPatches)) {
+    return FieldError("contact_patches_per_wheel", "must be at most 3 (0: every patch)",
+                      spec.contact_patches_per_wheel());
+  }
+  if (spec.contact_patches_per_wheel() > 0) {
+    c.vehicle.max_patches_per_wheel = static_cast<int>(spec.contact_patches_per_wheel());
+  }
 
   const auto& tr = spec.track();
   const int cls = tr.fra_class() == 0 ? 5 : static_cast<int>(tr.fra_class());
@@ -458,6 +465,7 @@ wheelwear::v1::Result ToResult(const simulation::CaseResult& r, bool wear) {
   out.set_max_abs_lateral_rear_m(s.max_abs_lateral_rear_m);
   out.set_flange_contact_time_fraction_front(s.flange_contact_time_fraction_front);
   out.set_flange_contact_time_fraction_rear(s.flange_contact_time_fraction_rear);
+  out.set_dropped_patch_steps(static_cast<std::uint64_t>(s.dropped_patch_steps));
   for (const simulation::SegmentResult& g : r.segments) {
     auto* x = out.add_segments();
     x->set_start_m(g.start_m);

@@ -13,25 +13,68 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double Lerp(double a, double b, double t) { return a + (b - a) * t; }
 
+PatchLookup PatchOf(const ContactPoint& p) {
+  return {p.gap_m,
+          p.ridge_m,
+          p.rolling_radius_m,
+          p.contact_angle_rad,
+          p.tape_line_distance_m,
+          p.wheel_transverse_radius_m,
+          p.rail_transverse_radius_m,
+          p.lateral_arm_m,
+          p.wheel_y_m};
+}
+
+SideLookup SideOf(const SideContact& s) {
+  SideLookup l{};
+  l.patches[0] = PatchOf(s.main);
+  for (int k = 0; k < s.other_count; ++k) {
+    l.patches[static_cast<size_t>(k + 1)] = PatchOf(s.others[static_cast<size_t>(k)]);
+  }
+  l.count = 1 + s.other_count;
+  l.dropped = s.dropped;
+  l.single = l.patches[0];
+  return l;
+}
+
 GeometryLookup LookupOf(const GeometryRow& row) {
   GeometryLookup l{};
   l.roll_rad = row.roll_rad;
   l.delta_r_m = row.delta_r_m;
-  l.left_rolling_radius_m = row.left.main.rolling_radius_m;
-  l.right_rolling_radius_m = row.right.main.rolling_radius_m;
-  l.left_contact_angle_rad = row.left.main.contact_angle_rad;
-  l.right_contact_angle_rad = row.right.main.contact_angle_rad;
-  l.left_tape_line_distance_m = row.left.main.tape_line_distance_m;
-  l.right_tape_line_distance_m = row.right.main.tape_line_distance_m;
-  l.left_wheel_radius_m = row.left.main.wheel_transverse_radius_m;
-  l.right_wheel_radius_m = row.right.main.wheel_transverse_radius_m;
-  l.left_rail_radius_m = row.left.main.rail_transverse_radius_m;
-  l.right_rail_radius_m = row.right.main.rail_transverse_radius_m;
-  l.left_arm_m = row.left.main.lateral_arm_m;
-  l.right_arm_m = row.right.main.lateral_arm_m;
-  l.left_wheel_y_m = row.left.main.wheel_y_m;
-  l.right_wheel_y_m = row.right.main.wheel_y_m;
+  l.left = SideOf(row.left);
+  l.right = SideOf(row.right);
   return l;
+}
+
+// Sorts the few items at `v` by increasing key, stably (std::sort's bounds on a handful of items
+// draw GCC 12's -Warray-bounds false positive).
+template <typename T, typename Key>
+void InsertionSort(T* v, size_t n, Key key) {
+  for (size_t i = 1; i < n; ++i) {
+    const T x = v[i];
+    size_t j = i;
+    for (; j > 0 && key(x) < key(v[j - 1]); --j) v[j] = v[j - 1];
+    v[j] = x;
+  }
+}
+
+// How far the gap rises between local minimum i and the nearest lower point on either side (the
+// lower of the two rises; infinite towards a side with none): a minimum separated from a closer
+// one by a ridge lower than the elastic approach is part of the same contact region.
+double Prominence(const std::vector<double>& gaps, size_t i) {
+  double rise = kInf;
+  for (const int dir : {-1, 1}) {
+    double top = gaps[i];
+    for (size_t j = i; dir < 0 ? j > 0 : j + 1 < gaps.size();) {
+      j = dir < 0 ? j - 1 : j + 1;
+      if (gaps[j] < gaps[i]) {
+        rise = std::min(rise, top - gaps[i]);
+        break;
+      }
+      top = std::max(top, gaps[j]);
+    }
+  }
+  return rise;
 }
 
 // Vertex of the parabola through (-1, a), (0, b), (1, c): offset in [-0.5, 0.5] and value.
@@ -221,26 +264,50 @@ SideContact WheelsetGeometry::Contact(const Side& side, double shift, double rol
   }
   const double h = side.wheel.step();
   out.main = Point(side, shift, roll, side.wheel.grid_y(m.index) + offset * h, 0.0);
-  // A second contact: another local minimum within the two-point gap, well apart from the first.
-  double best = kInf;
-  size_t second = 0;
+  // Further patches: the other local minima within the patch gap, closest first, each well apart
+  // from those already taken.
+  struct Candidate {
+    double gap;
+    size_t index;
+    double ridge;
+  };
+  std::array<Candidate, 2 * kMaxPatches> found;
+  size_t n_found = 0;
   for (size_t i = 1; i + 1 < n; ++i) {
-    if (!(gaps[i] <= gaps[i - 1] && gaps[i] <= gaps[i + 1])) continue;
+    if (!(gaps[i] <= gaps[i - 1] && gaps[i] < gaps[i + 1])) continue;
+    const double g = gaps[i] - gap;
+    if (!(g < options_.patch_gap_m)) continue;
     if (std::abs(side.wheel.grid_y(i) - out.main.wheel_y_m) < options_.two_point_min_separation_m)
       continue;
-    const double g = gaps[i] - gap;
-    if (g < options_.two_point_gap_m && g < best) {
-      best = g;
-      second = i;
+    const double ridge = Prominence(gaps, i);
+    if (ridge < options_.patch_min_prominence_m) continue;
+    if (n_found < found.size()) {
+      found[n_found++] = {g, i, ridge};
+    } else {
+      ++out.dropped;  // beyond even the candidates' room: certainly beyond the patches'
     }
   }
-  if (best < kInf) {
-    double off2 = 0, g2 = gaps[second];
-    ParabolicMinimum(gaps[second - 1], gaps[second], gaps[second + 1], &off2, &g2);
-    out.two_point = true;
-    out.second =
-        Point(side, shift, roll, side.wheel.grid_y(second) + off2 * h, std::max(0.0, g2 - gap));
+  InsertionSort(found.data(), n_found, [](const Candidate& x) { return x.gap; });
+  for (size_t k = 0; k < n_found; ++k) {
+    const size_t i = found[k].index;
+    double off = 0, g = gaps[i];
+    ParabolicMinimum(gaps[i - 1], gaps[i], gaps[i + 1], &off, &g);
+    const double y = side.wheel.grid_y(i) + off * h;
+    bool apart = true;
+    for (int j = 0; j < out.other_count; ++j) {
+      apart = apart && std::abs(y - out.others[static_cast<size_t>(j)].wheel_y_m) >=
+                           options_.two_point_min_separation_m;
+    }
+    if (!apart) continue;
+    if (out.other_count == kMaxPatches - 1) {
+      ++out.dropped;
+      continue;
+    }
+    ContactPoint& o = out.others[static_cast<size_t>(out.other_count++)];
+    o = Point(side, shift, roll, y, std::max(0.0, g - gap));
+    o.ridge_m = std::min(found[k].ridge, kNoRidge);
   }
+  out.two_point = out.other_count > 0 && out.others[0].gap_m < options_.two_point_gap_m;
   return out;
 }
 
@@ -336,6 +403,7 @@ int WheelsetGeometry::Shape(ContactTable* table) const {
   const int half = static_cast<int>(std::lround(options_.max_shift_m / step));
   table->y_min_ = -half * step;
   table->step_ = step;
+  table->fade_gap_m_ = options_.patch_gap_m;
   return half;
 }
 
@@ -456,30 +524,79 @@ GeometryLookup ContactTable::Lookup(double y_w) const {
   const double t = q - static_cast<double>(k);
   const GeometryLookup& a = lookup_[k];
   const GeometryLookup& b = lookup_[k + 1];
-  auto l = [t](double x, double y) { return x + (y - x) * t; };
+  GeometryLookup out;
+  out.roll_rad = Lerp(a.roll_rad, b.roll_rad, t);
+  out.roll_slope = a.roll_slope;
+  out.delta_r_m = Lerp(a.delta_r_m, b.delta_r_m, t);
+  out.left = InterpolateSide(a.left, b.left, t);
+  out.right = InterpolateSide(a.right, b.right, t);
+  return out;
+}
+
+SideLookup ContactTable::InterpolateSide(const SideLookup& a, const SideLookup& b, double t) const {
   // Transverse radii are interpolated in curvature, which stays finite on straight tapers.
   auto lr = [t](double x, double y) {
     const double kx = 1.0 / x, ky = 1.0 / y;
     const double kk = kx + (ky - kx) * t;
     return kk != 0 ? 1.0 / kk : std::numeric_limits<double>::infinity();
   };
-  return {l(a.roll_rad, b.roll_rad),
-          a.roll_slope,
-          l(a.delta_r_m, b.delta_r_m),
-          l(a.left_rolling_radius_m, b.left_rolling_radius_m),
-          l(a.right_rolling_radius_m, b.right_rolling_radius_m),
-          l(a.left_contact_angle_rad, b.left_contact_angle_rad),
-          l(a.right_contact_angle_rad, b.right_contact_angle_rad),
-          l(a.left_tape_line_distance_m, b.left_tape_line_distance_m),
-          l(a.right_tape_line_distance_m, b.right_tape_line_distance_m),
-          lr(a.left_wheel_radius_m, b.left_wheel_radius_m),
-          lr(a.right_wheel_radius_m, b.right_wheel_radius_m),
-          lr(a.left_rail_radius_m, b.left_rail_radius_m),
-          lr(a.right_rail_radius_m, b.right_rail_radius_m),
-          l(a.left_arm_m, b.left_arm_m),
-          l(a.right_arm_m, b.right_arm_m),
-          l(a.left_wheel_y_m, b.left_wheel_y_m),
-          l(a.right_wheel_y_m, b.right_wheel_y_m)};
+  auto mix = [&](const PatchLookup& x, const PatchLookup& y) {
+    return PatchLookup{Lerp(x.gap_m, y.gap_m, t),
+                       Lerp(x.ridge_m, y.ridge_m, t),
+                       Lerp(x.rolling_radius_m, y.rolling_radius_m, t),
+                       Lerp(x.contact_angle_rad, y.contact_angle_rad, t),
+                       Lerp(x.tape_line_distance_m, y.tape_line_distance_m, t),
+                       lr(x.wheel_radius_m, y.wheel_radius_m),
+                       lr(x.rail_radius_m, y.rail_radius_m),
+                       Lerp(x.arm_m, y.arm_m, t),
+                       Lerp(x.wheel_y_m, y.wheel_y_m, t)};
+  };
+  // The patches of the two rows paired closest first by their places on the wheel: a patch that
+  // moves fast along a conformal profile is still followed, and only what one row has more than
+  // the other fades.
+  std::array<PatchLookup, 2 * kMaxPatches> all;
+  size_t n = 0;
+  std::array<bool, kMaxPatches> a_used{}, b_used{};
+  const size_t na = static_cast<size_t>(a.count), nb = static_cast<size_t>(b.count);
+  for (size_t pairs = std::min(na, nb); pairs > 0; --pairs) {
+    size_t bi = 0, bj = 0;
+    double best = kInf;
+    for (size_t i = 0; i < na; ++i) {
+      for (size_t j = 0; j < nb; ++j) {
+        const double d = std::abs(b.patches[j].wheel_y_m - a.patches[i].wheel_y_m);
+        if (!a_used[i] && !b_used[j] && d < best) {
+          best = d;
+          bi = i;
+          bj = j;
+        }
+      }
+    }
+    a_used[bi] = b_used[bj] = true;
+    all[n++] = mix(a.patches[bi], b.patches[bj]);
+  }
+  for (size_t i = 0; i < na; ++i) {
+    if (a_used[i]) continue;
+    PatchLookup p = a.patches[i];  // vanishes before row b
+    p.gap_m = Lerp(p.gap_m, std::max(fade_gap_m_, p.gap_m), t);
+    all[n++] = p;
+  }
+  for (size_t j = 0; j < static_cast<size_t>(b.count); ++j) {
+    if (b_used[j]) continue;
+    PatchLookup p = b.patches[j];  // appears after row a
+    p.gap_m = Lerp(std::max(fade_gap_m_, p.gap_m), p.gap_m, t);
+    all[n++] = p;
+  }
+  SideLookup out{};
+  out.single = mix(a.single, b.single);
+  InsertionSort(all.data(), n, [](const PatchLookup& x) { return x.gap_m; });
+  const double closest = all[0].gap_m;
+  out.count = static_cast<int>(std::min<size_t>(n, kMaxPatches));
+  out.dropped = std::max(a.dropped, b.dropped) + static_cast<int>(n) - out.count;
+  for (size_t i = 0; i < static_cast<size_t>(out.count); ++i) {
+    out.patches[i] = all[i];
+    out.patches[i].gap_m -= closest;  // the closest touches
+  }
+  return out;
 }
 
 std::vector<double> EquivalentConicity(const std::vector<double>& y, const std::vector<double>& dr,

@@ -9,6 +9,7 @@
 // left and rolled by phi (positive: left side up).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,8 +34,18 @@ struct GeometryOptions {
   double shift_step_m = 1e-4;
   double rail_grid_step_m = 5e-5;  // rail surface table in the track frame
   double flange_contact_angle_rad = constants::kFlangeContactAngle_rad;
-  double two_point_gap_m = 1e-4;             // a second local minimum within this gap
-  double two_point_min_separation_m = 2e-3;  // ... and this far from the first
+  // Patches: the local minima of the gap between a wheel and its rail within patch_gap_m of the
+  // closest one, and at least two_point_min_separation_m apart. A patch carries load where the
+  // wheel's elastic approach exceeds its gap (docs/model.md, "Several patches per wheel"): a
+  // heavy freight wheel's approach is about 0.1 mm, so half a millimetre misses none that could.
+  double patch_gap_m = 5e-4;
+  // Two minima whose separating ridge rises less than this above the higher one are one contact
+  // region for any load (the elastic approach closes such a ridge): the higher is no patch of its
+  // own. A higher ridge is kept with the patch (ContactPoint::ridge_m), and the dynamics join the
+  // two where their load's approach closes it.
+  double patch_min_prominence_m = 2e-5;
+  double two_point_gap_m = 1e-4;             // a second patch within this gap: two-point contact
+  double two_point_min_separation_m = 2e-3;  // patches at least this far apart on the wheel
   bool flange_onsets = true;                 // refine the flange contact onsets (bisection)
   // The wheelset rolls so that both wheels touch their rails (the physics, and the dynamics'
   // tables). False holds it level (roll 0), each wheel at its own closest point: the convention
@@ -42,6 +53,9 @@ struct GeometryOptions {
   bool wheelset_roll = true;
   profile::SmoothingOptions smoothing;
 };
+
+// The ridge of a point with no closer one: larger than any approach.
+constexpr double kNoRidge = 1.0;
 
 // One wheel/rail contact point.
 struct ContactPoint {
@@ -54,13 +68,24 @@ struct ContactPoint {
   double tape_line_distance_m = 0;  // Delta of (A.42): positive towards the flange
   double lateral_arm_m = 0;         // from the wheelset's centre line, in its frame
   double gap_m = 0;                 // 0 for the main point
+  // How far the gap rises above this point's before it falls to a closer point's: the wheel's
+  // elastic approach must stay below gap + ridge for this patch to be one of its own (else the
+  // two regions are one). kNoRidge for the closest point.
+  double ridge_m = kNoRidge;
   bool flange_contact = false;
 };
 
+// The most contact patches a wheel carries at one shift; further ones are counted as dropped.
+constexpr int kMaxPatches = 3;
+
 struct SideContact {
-  ContactPoint main;
+  ContactPoint main;  // the closest point (gap 0)
+  // The further patches, by increasing gap (ContactPoint::gap_m from the main point's).
+  std::array<ContactPoint, kMaxPatches - 1> others;
+  int other_count = 0;
+  int dropped = 0;  // patches within patch_gap_m beyond the capacity of `others`
+  // Two-point contact: a second patch within GeometryOptions::two_point_gap_m.
   bool two_point = false;
-  ContactPoint second;  // when two_point
 };
 
 struct GeometryRow {
@@ -72,18 +97,38 @@ struct GeometryRow {
   SideContact right;
 };
 
-// The few numbers the dynamics needs at a shift, interpolated between table rows.
+// One patch at a shift, interpolated between table rows.
+struct PatchLookup {
+  double gap_m;    // vertical, undeformed, from the wheel's closest patch
+  double ridge_m;  // ContactPoint::ridge_m
+  double rolling_radius_m;
+  double contact_angle_rad;
+  double tape_line_distance_m;
+  double wheel_radius_m, rail_radius_m;  // transverse, for Hertz
+  double arm_m;                          // lateral arm of the contact
+  double wheel_y_m;                      // on the wheel profile (own frame)
+};
+
+// A wheel's patches at a shift, the closest first (gap 0).
+struct SideLookup {
+  std::array<PatchLookup, kMaxPatches> patches;
+  int count;
+  int dropped;  // patches beyond kMaxPatches, in either row interpolated
+  // The two rows' closest points interpolated, whatever their places: one point per wheel, as
+  // the thesis' program had it (on a row, patches[0]).
+  PatchLookup single;
+  const PatchLookup& main() const { return patches[0]; }
+};
+
+// The few numbers the dynamics needs at a shift, interpolated between table rows. The patches of
+// two rows are paired closest first by their places on the wheel and interpolated; one that only
+// one row has fades in or out, its gap going to the patch search's limit at the other row, so
+// that its load comes and goes continuously.
 struct GeometryLookup {
   double roll_rad;
   double roll_slope;  // d roll / d y_w of the interpolant, rad/m
   double delta_r_m;
-  double left_rolling_radius_m, right_rolling_radius_m;
-  double left_contact_angle_rad, right_contact_angle_rad;
-  double left_tape_line_distance_m, right_tape_line_distance_m;
-  double left_wheel_radius_m, right_wheel_radius_m;  // transverse, for Hertz
-  double left_rail_radius_m, right_rail_radius_m;
-  double left_arm_m, right_arm_m;          // lateral arms of the contacts
-  double left_wheel_y_m, right_wheel_y_m;  // on the wheel profiles (own frames)
+  SideLookup left, right;
 };
 
 class WheelsetGeometry;
@@ -110,11 +155,13 @@ class ContactTable {
     if (!ready_[row / kBlockRows]) MakeBlock(row / kBlockRows);
   }
   void MakeBlock(size_t block) const;
+  SideLookup InterpolateSide(const SideLookup& a, const SideLookup& b, double t) const;
   std::vector<GeometryRow> rows_;
   mutable std::vector<GeometryLookup> lookup_;
   double y_min_ = 0;
   double step_ = 1;
   std::optional<double> onset_left_, onset_right_;
+  double fade_gap_m_ = 5e-4;  // the gap a patch fades to where a row lacks it
   // A lazy table: a copy of the geometry it was made from, which blocks of rows are made, and
   // where each made row's solution ended (the start of its outer neighbour's), and the centre
   // row's vertical position (the datum of every row's).

@@ -61,42 +61,63 @@ class WearProcess {
     }
   }
 
+  // One patch's wear over the step: FASTSIM's work in its strips, every law's volume.
+  void AccumulatePatch(int w, bool right, const vehicle::WheelContact& wc, double speed_m_per_s,
+                       double ds) {
+    contact::FastsimInput in;
+    in.a_m = wc.a_m;
+    in.b_m = wc.b_m;
+    in.normal_force_n = wc.normal_force_n;
+    in.friction_coefficient = wc.friction_coefficient;
+    in.creep_x = wc.creep_x;
+    in.creep_y = wc.creep_y;
+    in.spin_per_m = wc.spin_per_m;
+    in.shear_modulus_pa = c_.vehicle.material.shear_modulus_pa();
+    in.poisson_ratio = c_.vehicle.material.poisson_ratio;
+    fastsim_.CalcField(in, &field_);
+    wear::PatchPressure(in, field_, &pressure_);
+    wear::StripVolumeRates(c_.wear, in, field_, pressure_, speed_m_per_s, &rates_);
+    // The contact work of the step, K-hat applied (4.18): the strips add up to (4.7).
+    double work = 0;
+    for (const double sw : field_.strip_work_n) work += sw > 0 ? field_.k_hat * sw * ds : 0.0;
+    const auto driving = static_cast<size_t>(c_.wear.driving);
+    wheels_[w]->AccumulateVolume(wc.wheel_y_m, wc.contact_angle_rad, right, field_.strip_y_m,
+                                 rates_[driving], ds, work);
+    for (size_t k = 0; k < rates_.size(); ++k) {
+      wheels_[w]->grid().Map(wc.wheel_y_m, wc.contact_angle_rad, right, field_.strip_y_m, rates_[k],
+                             ds, &law_volume_[w][k]);
+    }
+    patch_width_[w][0] += wc.b_m * std::cos(wc.contact_angle_rad) * work;
+    patch_width_[w][1] += work;
+  }
+
   // After the step that led to `s` (time t, distance rolled in the step ds). Returns the
   // wheelsets whose profiles changed (bit 0 front, bit 1 rear).
   int Accumulate(const vehicle::Snapshot& s, double t, double ds) {
     const double distance = s.distance_m;
     int changed = 0;
     for (int w = 0; w < 4; ++w) {
-      const vehicle::WheelContact& wc = s.wheels[static_cast<size_t>(w)];
       WheelResult& r = result_->wheels[w];
-      r.sliding_distance_m += std::hypot(wc.creep_x, wc.creep_y) * ds;  // (4.28)-(4.30)
-      if (!(wc.normal_force_n > 0) || !(wc.a_m > 0)) continue;
-      contact::FastsimInput in;
-      in.a_m = wc.a_m;
-      in.b_m = wc.b_m;
-      in.normal_force_n = wc.normal_force_n;
-      in.friction_coefficient = wc.friction_coefficient;
-      in.creep_x = wc.creep_x;
-      in.creep_y = wc.creep_y;
-      in.spin_per_m = wc.spin_per_m;
-      in.shear_modulus_pa = c_.vehicle.material.shear_modulus_pa();
-      in.poisson_ratio = c_.vehicle.material.poisson_ratio;
-      fastsim_.CalcField(in, &field_);
-      wear::PatchPressure(in, field_, &pressure_);
-      wear::StripVolumeRates(c_.wear, in, field_, pressure_, s.speed_m_per_s, &rates_);
-      // The contact work of the step, K-hat applied (4.18): the strips add up to (4.7).
-      double work = 0;
-      for (const double sw : field_.strip_work_n) work += sw > 0 ? field_.k_hat * sw * ds : 0.0;
       const bool right = w == vehicle::kRightFront || w == vehicle::kRightRear;
-      const auto driving = static_cast<size_t>(c_.wear.driving);
-      wheels_[w]->AccumulateVolume(wc.wheel_y_m, wc.contact_angle_rad, right, field_.strip_y_m,
-                                   rates_[driving], ds, work);
-      for (size_t k = 0; k < rates_.size(); ++k) {
-        wheels_[w]->grid().Map(wc.wheel_y_m, wc.contact_angle_rad, right, field_.strip_y_m,
-                               rates_[k], ds, &law_volume_[w][k]);
+      // Every patch's work goes to its own place on the profile; the sliding distance (4.28)-(4.30)
+      // is the patches' rigid slip weighted by their shares of the wheel's load.
+      double load = 0, slip = 0;
+      int loaded = 0;
+      const vehicle::WheelContact* one = &s.wheels[static_cast<size_t>(w)];
+      for (int k = 0; k < s.patch_count[static_cast<size_t>(w)]; ++k) {
+        const vehicle::WheelContact& wc = s.patch(w, k);
+        if (!(wc.normal_force_n > 0)) continue;
+        ++loaded;
+        one = &wc;
+        load += wc.normal_force_n;
+        slip += wc.normal_force_n * std::hypot(wc.creep_x, wc.creep_y);
+        if (wc.a_m > 0) AccumulatePatch(w, right, wc, s.speed_m_per_s, ds);
       }
-      patch_width_[w][0] += wc.b_m * std::cos(wc.contact_angle_rad) * work;
-      patch_width_[w][1] += work;
+      if (loaded > 1) {
+        r.sliding_distance_m += slip / load * ds;
+      } else {
+        r.sliding_distance_m += std::hypot(one->creep_x, one->creep_y) * ds;  // (4.28)-(4.30)
+      }
       if (wheels_[w]->ready()) {
         const profile::Profile& worn = wheels_[w]->Update(NominalRadiusM(c_, w));
         geometry_[w / 2]->SetWheel(!right, worn);
@@ -198,7 +219,7 @@ class SegmentSums {
     double* q = sums_->data() + kPerSegment * static_cast<size_t>(i);
     q[kSteps] += 1;
     for (size_t w = 0; w < 4; ++w) {
-      if (s.wheels[w].flange_contact) q[kFlange + w] += 1;
+      if (s.flange_contact(static_cast<int>(w))) q[kFlange + w] += 1;
       if (volumes != nullptr) {
         q[kVolume + w] += volumes[w] - last_volume_[w];
         last_volume_[w] = volumes[w];

@@ -35,8 +35,9 @@ std::vector<std::string> HistoryColumns() {
                                 "angle_of_attack_rear_rad"};
   for (int w = 0; w < 4; ++w) {
     const std::string n = WheelName(w);
-    for (const char* q : {"wheel_y_m", "contact_angle_rad", "creep_x", "creep_y", "spin_per_m",
-                          "normal_force_n", "fx_n", "fy_n"}) {
+    for (const char* q :
+         {"wheel_y_m", "contact_angle_rad", "creep_x", "creep_y", "spin_per_m", "normal_force_n",
+          "fx_n", "fy_n", "patches", "second_wheel_y_m", "second_normal_force_n"}) {
       c.push_back(n + "_" + q);
     }
   }
@@ -78,15 +79,17 @@ void DynamicsRun::CheckTermination() {
   }
   if (stop_on_conformal_) {
     for (int i = 0; i < 4; ++i) {
-      const WheelContact& c = snapshot_.wheels[static_cast<size_t>(i)];
-      if (c.conformal) {
-        std::snprintf(text, sizeof text,
-                      "conformal contact at wheel %s at t = %.3f s (wheelset lateral %.2f mm, "
-                      "wheel y %.2f mm): Hertz cannot serve",
-                      WheelName(i), t_, c.y_rel_m * 1e3, c.wheel_y_m * 1e3);
-        summary_.termination = Termination::kConformal;
-        summary_.reason = text;
-        return;
+      for (int k = 0; k < snapshot_.patch_count[static_cast<size_t>(i)]; ++k) {
+        const WheelContact& c = snapshot_.patch(i, k);
+        if (c.conformal && c.normal_force_n > 0) {
+          std::snprintf(text, sizeof text,
+                        "conformal contact at wheel %s at t = %.3f s (wheelset lateral %.2f mm, "
+                        "wheel y %.2f mm): Hertz cannot serve",
+                        WheelName(i), t_, c.y_rel_m * 1e3, c.wheel_y_m * 1e3);
+          summary_.termination = Termination::kConformal;
+          summary_.reason = text;
+          return;
+        }
       }
     }
   }
@@ -135,8 +138,11 @@ void DynamicsRun::Observe() {
   const double yf = s.wheels[kLeftFront].y_rel_m, yr = s.wheels[kLeftRear].y_rel_m;
   summary_.max_abs_lateral_front_m = std::max(summary_.max_abs_lateral_front_m, std::abs(yf));
   summary_.max_abs_lateral_rear_m = std::max(summary_.max_abs_lateral_rear_m, std::abs(yr));
-  if (s.wheels[kLeftFront].flange_contact || s.wheels[kRightFront].flange_contact) ++flange_front_;
-  if (s.wheels[kLeftRear].flange_contact || s.wheels[kRightRear].flange_contact) ++flange_rear_;
+  if (s.flange_contact(kLeftFront) || s.flange_contact(kRightFront)) ++flange_front_;
+  if (s.flange_contact(kLeftRear) || s.flange_contact(kRightRear)) ++flange_rear_;
+  for (int w = 0; w < 4; ++w) {
+    if (s.dropped_patches[static_cast<size_t>(w)] > 0) ++summary_.dropped_patch_steps;
+  }
   summary_.flange_contact_time_fraction_front =
       static_cast<double>(flange_front_) / static_cast<double>(summary_.steps);
   summary_.flange_contact_time_fraction_rear =
@@ -164,9 +170,28 @@ void DynamicsRun::Observe() {
                       s.angle_of_attack_front_rad,
                       s.angle_of_attack_rear_rad};
   history_.values.insert(history_.values.end(), std::begin(v), std::end(v));
-  for (const WheelContact& w : s.wheels) {
-    const double q[] = {w.wheel_y_m,  w.contact_angle_rad, w.creep_x, w.creep_y,
-                        w.spin_per_m, w.normal_force_n,    w.fx_n,    w.fy_n};
+  for (int i = 0; i < 4; ++i) {
+    const WheelContact& w = s.wheels[static_cast<size_t>(i)];
+    // The loaded patches, and the most loaded of the others (0 and 0 where there is none).
+    int loaded = 0;
+    const WheelContact* second = nullptr;
+    for (int k = 0; k < s.patch_count[static_cast<size_t>(i)]; ++k) {
+      const WheelContact& p = s.patch(i, k);
+      if (!(p.normal_force_n > 0)) continue;
+      ++loaded;
+      if (k > 0 && (second == nullptr || p.normal_force_n > second->normal_force_n)) second = &p;
+    }
+    const double q[] = {w.wheel_y_m,
+                        w.contact_angle_rad,
+                        w.creep_x,
+                        w.creep_y,
+                        w.spin_per_m,
+                        w.normal_force_n,
+                        w.fx_n,
+                        w.fy_n,
+                        static_cast<double>(loaded),
+                        second != nullptr ? second->wheel_y_m : 0.0,
+                        second != nullptr ? second->normal_force_n : 0.0};
     history_.values.insert(history_.values.end(), std::begin(q), std::end(q));
   }
 }

@@ -38,6 +38,8 @@ struct DynamicsSummary {
   double flange_contact_time_fraction_front = 0;
   double flange_contact_time_fraction_rear = 0;
   long steps = 0;
+  // Wheel-steps at which a wheel had more patches than it can carry (SideContact::dropped).
+  long dropped_patch_steps = 0;
   double simulated_time_s = 0;
   double distance_m = 0;
   Termination termination = Termination::kRunning;

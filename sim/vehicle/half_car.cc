@@ -123,14 +123,13 @@ void HalfCarModel::SetTables(const geometry::ContactTable* front,
   spin_relaxation_m_per_s2_ = 0;
   for (int i = 0; i < 2; ++i) {
     const geometry::GeometryLookup g = tables_[i]->Lookup(0.0);
-    r0_[i] = 0.5 * (g.left_rolling_radius_m + g.right_rolling_radius_m);
+    r0_[i] = 0.5 * (g.left.single.rolling_radius_m + g.right.single.rolling_radius_m);
     double sum = 0;
-    for (bool left : {true, false}) {
-      const double r = left ? g.left_rolling_radius_m : g.right_rolling_radius_m;
+    for (const geometry::SideLookup* side : {&g.left, &g.right}) {
+      const geometry::PatchLookup& c = side->single;
+      const double r = c.rolling_radius_m;
       const contact::HertzResult h = contact::CalcWheelRailHertz(
-          r, left ? g.left_contact_angle_rad : g.right_contact_angle_rad,
-          left ? g.left_wheel_radius_m : g.right_wheel_radius_m,
-          left ? g.left_rail_radius_m : g.right_rail_radius_m, 0.5 * wheelset_load_n_,
+          r, c.contact_angle_rad, c.wheel_radius_m, c.rail_radius_m, 0.5 * wheelset_load_n_,
           setup_.material.youngs_modulus_pa, setup_.material.poisson_ratio);
       if (!h.ok()) continue;
       const double c11 =
@@ -143,30 +142,34 @@ void HalfCarModel::SetTables(const geometry::ContactTable* front,
   }
 }
 
-void HalfCarModel::EvaluateWheel(const geometry::GeometryLookup& g, bool left,
-                                 double normal_force_n, WheelContact* c) const {
-  c->normal_force_n = normal_force_n;
-  if (!(normal_force_n > 0)) {  // the wheel has lifted: no contact, no force
-    c->fx_n = c->fy_n = c->mz_n_m = c->a_m = c->b_m = 0;
-    return;
-  }
-  const double wheel_r = left ? g.left_wheel_radius_m : g.right_wheel_radius_m;
-  const double rail_r = left ? g.left_rail_radius_m : g.right_rail_radius_m;
+contact::HertzResult HalfCarModel::PatchHertz(const geometry::PatchLookup& p, double normal_force_n,
+                                              bool* conformal) const {
   contact::HertzResult h = contact::CalcWheelRailHertz(
-      c->rolling_radius_m, c->contact_angle_rad, wheel_r, rail_r, normal_force_n,
+      p.rolling_radius_m, p.contact_angle_rad, p.wheel_radius_m, p.rail_radius_m, normal_force_n,
       setup_.material.youngs_modulus_pa, setup_.material.poisson_ratio);
   // Conformal contact: no Hertz solution (a non-positive relative curvature), or a patch more
   // than 20 times wider than long, beyond which one constant curvature across it (Hertz) and
   // Kalker's coefficients no longer describe it: the case that stopped the thesis' program.
-  c->conformal = !h.ok() || h.patch.b_m > kMaxConformity * h.patch.a_m;
+  *conformal = !h.ok() || h.patch.b_m > kMaxConformity * h.patch.a_m;
   if (!h.ok()) {
     // Conformal contact: Hertz cannot serve. Carry on with the least curved convex patch (a
     // relative transverse radius of 10 m) so that the step completes; the run reports it.
     const double e_star = setup_.material.youngs_modulus_pa /
                           (2 * (1 - setup_.material.poisson_ratio * setup_.material.poisson_ratio));
-    h = contact::CalcHertzFromCurvatures(0.5 * std::cos(c->contact_angle_rad) / c->rolling_radius_m,
+    h = contact::CalcHertzFromCurvatures(0.5 * std::cos(p.contact_angle_rad) / p.rolling_radius_m,
                                          0.05, normal_force_n, e_star);
   }
+  return h;
+}
+
+void HalfCarModel::EvaluateWheel(const geometry::PatchLookup& p, double normal_force_n,
+                                 WheelContact* c) const {
+  c->normal_force_n = normal_force_n;
+  if (!(normal_force_n > 0)) {  // the wheel has lifted: no contact, no force
+    c->fx_n = c->fy_n = c->mz_n_m = c->a_m = c->b_m = 0;
+    return;
+  }
+  const contact::HertzResult h = PatchHertz(p, normal_force_n, &c->conformal);
   c->a_m = h.patch.a_m;
   c->b_m = h.patch.b_m;
   contact::FastsimInput in;
@@ -210,32 +213,9 @@ HalfCarModel::Wheelset HalfCarModel::WheelsetForces(int index, const Kinematics&
   const double phi = g.roll_rad;
   const double phi_dot = g.roll_slope * y_dot_rel;
 
-  WheelContact l, r;
-  l.y_rel_m = r.y_rel_m = y_rel;
-  l.wheel_y_m = g.left_wheel_y_m;
-  r.wheel_y_m = g.right_wheel_y_m;
-  l.rolling_radius_m = g.left_rolling_radius_m;
-  r.rolling_radius_m = g.right_rolling_radius_m;
-  l.contact_angle_rad = g.left_contact_angle_rad;
-  r.contact_angle_rad = g.right_contact_angle_rad;
-  l.flange_contact = l.contact_angle_rad >= setup_.flange_contact_angle_rad;
-  r.flange_contact = r.contact_angle_rad >= setup_.flange_contact_angle_rad;
   // The route's tread friction up to 5 deg below the flange contact angle, its flange friction
   // from 5 deg above, linear between (a step would be a kink in the forces the integrator sees).
   const double mu_tread = route_->TreadFriction(km.s_m), mu_flange = route_->FlangeFriction(km.s_m);
-  for (WheelContact* c : {&l, &r}) {
-    const double blend = std::clamp(
-        (c->contact_angle_rad - setup_.flange_contact_angle_rad) / kFrictionBlendRad + 0.5, 0.0,
-        1.0);
-    c->friction_coefficient = mu_tread + (mu_flange - mu_tread) * blend;
-  }
-  // The contacts' frames, and their creepages as the rigid slip of the wheels on the rails, exact
-  // at any contact angle (wheel_rail_forces.h), in the rails' direction: on misaligned track the
-  // rates are relative to the rails and the yaw is psi_rel.
-  const ContactPoint cl{true, g.left_arm_m, l.rolling_radius_m, l.contact_angle_rad};
-  const ContactPoint cr{false, g.right_arm_m, r.rolling_radius_m, r.contact_angle_rad};
-  const ContactFrame fl = MakeContactFrame(cl, phi, psi_rel);
-  const ContactFrame fr = MakeContactFrame(cr, phi, psi_rel);
   WheelsetMotion motion;
   motion.speed_m_per_s = v;
   motion.nominal_radius_m = r0;
@@ -243,11 +223,57 @@ HalfCarModel::Wheelset HalfCarModel::WheelsetForces(int index, const Kinematics&
   motion.roll_rate_rad_per_s = phi_dot;
   motion.yaw_rate_rad_per_s = km.yaw_rate_rad_per_s;
   motion.spin_perturbation_rad_per_s = km.beta_dot;
-  for (auto [f, w] : {std::pair{&fl, &l}, std::pair{&fr, &r}}) {
-    const Creepages k = ExactCreepages(*f, motion);
-    w->creep_x = k.longitudinal;
-    w->creep_y = k.lateral;
-    w->spin_per_m = k.spin_per_m;
+  // Every patch of both wheels (docs/model.md, "Several patches per wheel"): its frame, and its
+  // creepages as the rigid slip of the wheel on the rail, exact at any contact angle
+  // (wheel_rail_forces.h), in the rails' direction: on misaligned track the rates are relative
+  // to the rails and the yaw is psi_rel.
+  constexpr int kMax = geometry::kMaxPatches;
+  struct Side {
+    const geometry::SideLookup* lookup;
+    bool left;
+    int n;
+    std::array<WheelContact, kMax> c;
+    std::array<PatchLoad, kMax> load;
+    std::array<double, kMax> n_n;
+    std::array<const geometry::PatchLookup*, kMax> patch;
+  };
+  std::array<Side, 2> sides;
+  sides[0].lookup = &g.left;
+  sides[0].left = true;
+  sides[1].lookup = &g.right;
+  sides[1].left = false;
+  for (Side& side : sides) {
+    const bool single = setup_.max_patches_per_wheel <= 1;
+    side.n = single ? 1 : std::min(side.lookup->count, setup_.max_patches_per_wheel);
+    for (int k = 0; k < side.n; ++k) {
+      side.patch[static_cast<size_t>(k)] =
+          single ? &side.lookup->single : &side.lookup->patches[static_cast<size_t>(k)];
+      const geometry::PatchLookup& p = *side.patch[static_cast<size_t>(k)];
+      WheelContact& c = side.c[static_cast<size_t>(k)];
+      PatchLoad& pl = side.load[static_cast<size_t>(k)];
+      c.y_rel_m = y_rel;
+      c.wheel_y_m = p.wheel_y_m;
+      c.rolling_radius_m = p.rolling_radius_m;
+      c.contact_angle_rad = p.contact_angle_rad;
+      c.gap_m = p.gap_m;
+      c.flange_contact = c.contact_angle_rad >= setup_.flange_contact_angle_rad;
+      const double blend = std::clamp(
+          (c.contact_angle_rad - setup_.flange_contact_angle_rad) / kFrictionBlendRad + 0.5, 0.0,
+          1.0);
+      c.friction_coefficient = mu_tread + (mu_flange - mu_tread) * blend;
+      pl.frame = MakeContactFrame({side.left, p.arm_m, p.rolling_radius_m, p.contact_angle_rad},
+                                  phi, psi_rel);
+      const Creepages k_c = ExactCreepages(pl.frame, motion);
+      c.creep_x = k_c.longitudinal;
+      c.creep_y = k_c.lateral;
+      c.spin_per_m = k_c.spin_per_m;
+      pl.gap_m = p.gap_m;
+      pl.ridge_m = p.ridge_m;
+      if (side.n > 1) {  // the elastic approach shares the wheel's load
+        bool conformal = false;
+        pl.compliance_m_per_n23 = PatchHertz(p, 1.0, &conformal).patch.approach_m;
+      }
+    }
   }
 
   // Normal loads: the wheelset's vertical and roll equilibrium with the contacts' full forces.
@@ -259,47 +285,69 @@ HalfCarModel::Wheelset HalfCarModel::WheelsetForces(int index, const Kinematics&
   // (StepRefinementConvergesDespiteTheSlider), at twice the cost.
   const double w = km.vertical_load_n;
   const double m = km.roll_moment_n_m;
-  const auto [nl, nr] = EquilibriumNormalLoads(fl, fr, {}, {}, w, m);
-  EvaluateWheel(g, true, nl, &l);
-  EvaluateWheel(g, false, nr, &r);
-  auto per_newton = [](const WheelContact& c) {
-    if (!(c.normal_force_n > 0)) return ContactForces{};
-    const double k = 1.0 / c.normal_force_n;
-    return ContactForces{1.0, c.fx_n * k, c.fy_n * k, c.mz_n_m * k};
+  auto equilibrium = [&]() {
+    EquilibriumPatchLoads(sides[0].load.data(), sides[0].n, sides[1].load.data(), sides[1].n, w, m,
+                          sides[0].n_n.data(), sides[1].n_n.data());
   };
-  const auto [nl2, nr2] = EquilibriumNormalLoads(fl, fr, per_newton(l), per_newton(r), w, m);
-  for (auto [c, n] : {std::pair{&l, nl2}, std::pair{&r, nr2}}) {
-    if (!(c->normal_force_n > 0)) {
-      EvaluateWheel(g, c == &l, n, c);  // touching down: evaluate afresh
-      continue;
+  equilibrium();
+  for (Side& side : sides) {
+    for (int k = 0; k < side.n; ++k) {
+      const auto i = static_cast<size_t>(k);
+      EvaluateWheel(*side.patch[i], side.n_n[i], &side.c[i]);
+      const WheelContact& c = side.c[i];
+      if (c.normal_force_n > 0) {
+        const double per = 1.0 / c.normal_force_n;
+        side.load[i].per_newton = {1.0, c.fx_n * per, c.fy_n * per, c.mz_n_m * per};
+      }
     }
-    const double k = n / c->normal_force_n;
-    c->normal_force_n = n;
-    c->fx_n *= k;
-    c->fy_n *= k;
-    c->mz_n_m *= k;
-    // Hertz's semi-axes grow as N^(1/3) at fixed curvatures: the patch the wear model uses.
-    const double patch = std::cbrt(k);
-    c->a_m *= patch;
-    c->b_m *= patch;
   }
-
-  // The wheelset's lateral force, yaw moment and spin-perturbation torque (A.50): the contacts'
-  // forces and moments projected exactly (docs/model.md, "Contact at any angle").
-  const auto wrench = [](const ContactFrame& f, const WheelContact& c) {
-    return ContactWrench(f, {c.normal_force_n, c.fx_n, c.fy_n, c.mz_n_m});
-  };
-  const Wrench wl = wrench(fl, l), wr = wrench(fr, r);
-  const Eigen::Vector3d moment = wl.moment_n_m + wr.moment_n_m;
+  equilibrium();
+  Wrench total;
+  for (Side& side : sides) {
+    for (int k = 0; k < side.n; ++k) {
+      const auto i = static_cast<size_t>(k);
+      WheelContact* c = &side.c[i];
+      const double n = side.n_n[i];
+      if (!(c->normal_force_n > 0)) {
+        EvaluateWheel(*side.patch[i], n, c);  // touching down: evaluate afresh
+      } else {
+        const double f = n / c->normal_force_n;
+        c->normal_force_n = n;
+        c->fx_n *= f;
+        c->fy_n *= f;
+        c->mz_n_m *= f;
+        // Hertz's semi-axes grow as N^(1/3) at fixed curvatures: the patch the wear model uses.
+        const double patch = std::cbrt(f);
+        c->a_m *= patch;
+        c->b_m *= patch;
+      }
+      // The wheelset's lateral force, yaw moment and spin-perturbation torque (A.50): the
+      // contacts' forces and moments projected exactly (docs/model.md, "Contact at any angle").
+      const Wrench cw =
+          ContactWrench(side.load[i].frame, {c->normal_force_n, c->fx_n, c->fy_n, c->mz_n_m});
+      total.force_n += cw.force_n;
+      total.moment_n_m += cw.moment_n_m;
+    }
+  }
   Wheelset out;
-  out.lateral_force_n = wl.force_n.y() + wr.force_n.y();
-  out.yaw_moment_n_m = moment.z();
-  out.spin_moment_n_m = moment.dot(AxleDirection(phi, psi_rel));
+  out.lateral_force_n = total.force_n.y();
+  out.yaw_moment_n_m = total.moment_n_m.z();
+  out.spin_moment_n_m = total.moment_n_m.dot(AxleDirection(phi, psi_rel));
   out.roll_rad = phi;
   out.roll_rate_rad_per_s = phi_dot;
   if (snapshot != nullptr) {
-    snapshot->wheels[static_cast<size_t>(2 * index)] = l;
-    snapshot->wheels[static_cast<size_t>(2 * index + 1)] = r;
+    for (const Side& side : sides) {
+      const auto wheel = static_cast<size_t>(2 * index + (side.left ? 0 : 1));
+      snapshot->wheels[wheel] = side.c[0];
+      for (int k = 1; k < side.n; ++k) {
+        snapshot->more_patches[wheel][static_cast<size_t>(k - 1)] = side.c[static_cast<size_t>(k)];
+      }
+      snapshot->patch_count[wheel] = side.n;
+      // One patch a wheel is the model chosen; fewer than the table's, patches left out.
+      snapshot->dropped_patches[wheel] = setup_.max_patches_per_wheel <= 1
+                                             ? 0
+                                             : side.lookup->dropped + side.lookup->count - side.n;
+    }
     (index == 0 ? snapshot->alignment_front_m : snapshot->alignment_rear_m) = y_rail;
     (index == 0 ? snapshot->roll_front_rad : snapshot->roll_rear_rad) = phi;
     (index == 0 ? snapshot->angle_of_attack_front_rad : snapshot->angle_of_attack_rear_rad) =

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "sim/contact/fastsim.h"
+#include "sim/contact/hertz.h"
 #include "sim/core/constants.h"
 #include "sim/core/units.h"
 #include "sim/geometry/wheelset_geometry.h"
@@ -104,12 +105,31 @@ struct WheelContact {
   double fx_n = 0, fy_n = 0, mz_n_m = 0;  // creep forces in the contact plane (Kalker's signs)
   double friction_coefficient = 0;        // the route's tread or flange friction there
   double a_m = 0, b_m = 0;                // Hertz semi-axes
+  double gap_m = 0;                       // vertical, undeformed, from the closest patch's
   bool flange_contact = false;
   bool conformal = false;  // Hertz could not serve (regularised meanwhile)
 };
 
 struct Snapshot {
+  // Each wheel's closest patch, and its further ones in the order of their gaps (docs/model.md,
+  // "Several patches per wheel"): patch_count[w] - 1 of them, loaded or not (normal_force_n 0
+  // where the wheel's elastic approach does not reach). dropped_patches: beyond the capacity.
   std::array<WheelContact, 4> wheels;
+  std::array<std::array<WheelContact, geometry::kMaxPatches - 1>, 4> more_patches;
+  std::array<int, 4> patch_count{1, 1, 1, 1};
+  std::array<int, 4> dropped_patches{};
+  // Wheel w's patch k (0: wheels[w]), k < patch_count[w].
+  const WheelContact& patch(int w, int k) const {
+    return k == 0 ? wheels[static_cast<size_t>(w)]
+                  : more_patches[static_cast<size_t>(w)][static_cast<size_t>(k - 1)];
+  }
+  // A loaded patch of wheel w on its flange.
+  bool flange_contact(int w) const {
+    for (int k = 0; k < patch_count[static_cast<size_t>(w)]; ++k) {
+      if (patch(w, k).flange_contact && patch(w, k).normal_force_n > 0) return true;
+    }
+    return false;
+  }
   double alignment_front_m = 0, alignment_rear_m = 0;
   double roll_front_rad = 0, roll_rear_rad = 0;
   double centreplate_moment_n_m = 0;
@@ -128,6 +148,10 @@ struct HalfCarSetup {
   int fastsim_nx = 10;  // the forces' grid at every stage
   int fastsim_ny = 10;
   double flange_contact_angle_rad = constants::kFlangeContactAngle_rad;
+  // The patches each wheel carries (docs/model.md, "Several patches per wheel"), the closest
+  // first; 1 is the thesis' one point per wheel, interpolated between the table's closest points
+  // as the thesis' program did.
+  int max_patches_per_wheel = geometry::kMaxPatches;
 };
 
 class HalfCarModel {
@@ -187,8 +211,12 @@ class HalfCarModel {
     double roll_moment_n_m;  // the load transfer the car body puts on it
   };
   Wheelset WheelsetForces(int index, const Kinematics& km, Snapshot* snapshot) const;
-  void EvaluateWheel(const geometry::GeometryLookup& g, bool left, double normal_force_n,
-                     WheelContact* c) const;
+  // Hertz for a patch, regularised where it cannot serve (`conformal` then true).
+  contact::HertzResult PatchHertz(const geometry::PatchLookup& p, double normal_force_n,
+                                  bool* conformal) const;
+  // A patch's Hertz semi-axes and FASTSIM forces at `normal_force_n`, its creepages and friction
+  // set.
+  void EvaluateWheel(const geometry::PatchLookup& p, double normal_force_n, WheelContact* c) const;
   // The car body's yaw relative to the track's tangent at the truck centre s_m: the body is the
   // chord to the other truck, 2 half_truck_centre_spacing_m behind. The centre plate turns by
   // Psi_T + Psi_W minus that.

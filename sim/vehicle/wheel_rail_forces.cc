@@ -58,14 +58,12 @@ Wrench ContactWrench(const ContactFrame& frame, const ContactForces& forces) {
   return w;
 }
 
-std::array<double, 2> EquilibriumNormalLoads(const ContactFrame& left, const ContactFrame& right,
-                                             const ContactForces& left_per_newton,
-                                             const ContactForces& right_per_newton,
-                                             double vertical_load_n, double roll_moment_n_m) {
-  ContactForces unit_l = left_per_newton, unit_r = right_per_newton;
-  unit_l.normal_n = unit_r.normal_n = 1.0;
-  const Wrench wl = ContactWrench(left, unit_l), wr = ContactWrench(right, unit_r);
-  // Vertical: N_l Fz_l + N_r Fz_r = W. Roll about the centre: N_l Mx_l + N_r Mx_r + M = 0.
+namespace {
+
+// The 2 x 2 equilibrium of two wheels whose unit loads put the wrenches `wl` and `wr` on the
+// wheelset: N_l Fz_l + N_r Fz_r = W, N_l Mx_l + N_r Mx_r + M = 0.
+std::array<double, 2> SolveWheelTotals(const Wrench& wl, const Wrench& wr, double vertical_load_n,
+                                       double roll_moment_n_m) {
   const double a11 = wl.force_n.z(), a12 = wr.force_n.z();
   const double a21 = wl.moment_n_m.x(), a22 = wr.moment_n_m.x();
   const double det = a11 * a22 - a12 * a21;
@@ -80,6 +78,130 @@ std::array<double, 2> EquilibriumNormalLoads(const ContactFrame& left, const Con
   if (nl < 0) return {0.0, std::max(0.0, vertical_load_n / a12)};
   if (nr < 0) return {std::max(0.0, vertical_load_n / a11), 0.0};
   return {nl, nr};
+}
+
+Wrench UnitWrench(const ContactFrame& frame, ContactForces per_newton) {
+  per_newton.normal_n = 1.0;
+  return ContactWrench(frame, per_newton);
+}
+
+// The wrench of a wheel whose patches carry the shares `share` of its unit load.
+Wrench SharedWrench(const PatchLoad* patches, int count, const double* share) {
+  if (count == 1) return UnitWrench(patches[0].frame, patches[0].per_newton);
+  Wrench w;
+  for (int i = 0; i < count; ++i) {
+    const Wrench u = UnitWrench(patches[i].frame, patches[i].per_newton);
+    w.force_n += share[i] * u.force_n;
+    w.moment_n_m += share[i] * u.moment_n_m;
+  }
+  return w;
+}
+
+}  // namespace
+
+std::array<double, 2> EquilibriumNormalLoads(const ContactFrame& left, const ContactFrame& right,
+                                             const ContactForces& left_per_newton,
+                                             const ContactForces& right_per_newton,
+                                             double vertical_load_n, double roll_moment_n_m) {
+  return SolveWheelTotals(UnitWrench(left, left_per_newton), UnitWrench(right, right_per_newton),
+                          vertical_load_n, roll_moment_n_m);
+}
+
+void SplitWheelLoad(const PatchLoad* patches, int count, double total_n, double* loads_n) {
+  if (count == 1 || !(total_n > 0)) {
+    for (int i = 0; i < count; ++i) loads_n[i] = i == 0 ? std::max(0.0, total_n) : 0.0;
+    return;
+  }
+  // N_i(d) = k_i (d - g_i)+^(3/2), k_i = (cos(gamma_i) / c_i)^(3/2): increasing and convex in d.
+  double k[kMaxWheelPatches] = {};
+  bool active[kMaxWheelPatches] = {};
+  const int n = std::min(count, kMaxWheelPatches);
+  int closest = 0;
+  for (int i = 0; i < n; ++i) {
+    k[i] =
+        std::pow(std::cos(patches[i].frame.plane_angle_rad) / patches[i].compliance_m_per_n23, 1.5);
+    active[i] = true;
+    if (patches[i].gap_m < patches[closest].gap_m) closest = i;
+  }
+  for (int i = 0; i < count; ++i) loads_n[i] = i == closest ? total_n : 0.0;
+  auto total = [&](double d, double* slope) {
+    double sum = 0, ds = 0;
+    for (int i = 0; i < n; ++i) {
+      const double p = d - patches[i].gap_m;
+      if (!active[i] || p <= 0) continue;
+      const double r = std::sqrt(p);
+      sum += k[i] * p * r;
+      ds += 1.5 * k[i] * r;
+    }
+    *slope = ds;
+    return sum;
+  };
+  // The approach lies between the closest patch's gap and the approach at which that patch alone
+  // would carry the total: bracket, then Newton from above (it converges monotonically there on a
+  // convex increasing function), bisecting when a step leaves the bracket.
+  const double g0 = patches[closest].gap_m;
+  const double d_alone = g0 + std::cbrt(total_n * total_n / (k[closest] * k[closest]));
+  if (!(d_alone > g0) || !std::isfinite(d_alone)) return;
+  for (int joined = 0; joined < n; ++joined) {
+    double lo = g0, hi = d_alone, d = hi;
+    for (int it = 0; it < 100; ++it) {
+      double slope = 0;
+      const double f = total(d, &slope) - total_n;
+      (f > 0 ? hi : lo) = d;
+      if (std::abs(f) <= 1e-14 * total_n || hi - lo <= 1e-16) break;
+      double next = slope > 0 ? d - f / slope : 0.5 * (lo + hi);
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+      d = next;
+    }
+    // A patch whose ridge this approach closes is one region with a closer one: join the one with
+    // the lowest ridge top to the closest and share again.
+    int join = -1;
+    for (int i = 0; i < n; ++i) {
+      const double top = patches[i].gap_m + patches[i].ridge_m;
+      if (active[i] && i != closest && d > top &&
+          (join < 0 || top < patches[join].gap_m + patches[join].ridge_m))
+        join = i;
+    }
+    if (join >= 0) {
+      active[join] = false;
+      continue;
+    }
+    double sum = 0;
+    for (int i = 0; i < count; ++i) {
+      const double p = i < n && active[i] ? d - patches[i].gap_m : 0.0;
+      loads_n[i] = p > 0 ? k[i] * p * std::sqrt(p) : 0.0;
+      sum += loads_n[i];
+    }
+    // The total exactly, whatever the iteration left.
+    for (int i = 0; i < count; ++i) loads_n[i] *= total_n / sum;
+    return;
+  }
+}
+
+void EquilibriumPatchLoads(const PatchLoad* left, int left_count, const PatchLoad* right,
+                           int right_count, double vertical_load_n, double roll_moment_n_m,
+                           double* left_loads_n, double* right_loads_n) {
+  // Start with the closest patches carrying all; each pass solves the wheels' totals with the
+  // shares of the last, then shares each total by the common approach.
+  double share_l[kMaxWheelPatches] = {1.0}, share_r[kMaxWheelPatches] = {1.0};
+  for (int pass = 0; pass < 50; ++pass) {
+    const auto [tl, tr] = SolveWheelTotals(SharedWrench(left, left_count, share_l),
+                                           SharedWrench(right, right_count, share_r),
+                                           vertical_load_n, roll_moment_n_m);
+    SplitWheelLoad(left, left_count, tl, left_loads_n);
+    SplitWheelLoad(right, right_count, tr, right_loads_n);
+    double change = 0;
+    auto update = [&change](const double* loads, int count, double t, double* share) {
+      if (!(t > 0)) return;
+      for (int i = 0; i < count; ++i) {
+        change = std::max(change, std::abs(loads[i] / t - share[i]));
+        share[i] = loads[i] / t;
+      }
+    };
+    update(left_loads_n, left_count, tl, share_l);
+    update(right_loads_n, right_count, tr, share_r);
+    if (change < 1e-12) break;
+  }
 }
 
 }  // namespace wheelwear::vehicle

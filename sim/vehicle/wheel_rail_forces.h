@@ -81,4 +81,36 @@ std::array<double, 2> EquilibriumNormalLoads(const ContactFrame& left, const Con
                                              const ContactForces& right_per_newton,
                                              double vertical_load_n, double roll_moment_n_m = 0);
 
+// One of a wheel's contact patches, for sharing its load (docs/model.md, "Several patches per
+// wheel"). The wheel approaches its rail by one vertical elastic approach d; a patch at vertical
+// gap g (undeformed, from the wheel's closest patch) and plane angle gamma is penetrated by
+// (d - g) cos(gamma) along its normal, and Hertz's approach c N^(2/3) carries
+// N = ((d - g)+ cos(gamma) / c)^(3/2).
+struct PatchLoad {
+  ContactFrame frame;
+  ContactForces per_newton;  // creep forces and spin moment per newton of its normal load
+  double gap_m = 0;
+  double compliance_m_per_n23 = 0;  // c: Hertz's approach at 1 N
+  // The gap's rise between this patch and a closer one (geometry::ContactPoint::ridge_m): where
+  // the approach exceeds gap + ridge the two are one region, and this patch is joined to the
+  // closest (it carries nothing of its own).
+  double ridge_m = 1.0;
+};
+
+// The most patches a wheel may be given here.
+constexpr int kMaxWheelPatches = 8;
+
+// The loads of a wheel's `count` (at most kMaxWheelPatches) patches that add up to `total_n` at one
+// common approach (Newton's method on d, safeguarded by bisection). One patch carries it all; a
+// patch whose ridge the approach closes is joined to the closest one, lowest ridge first.
+void SplitWheelLoad(const PatchLoad* patches, int count, double total_n, double* loads_n);
+
+// The loads of every patch of the two wheels (EquilibriumNormalLoads with several patches per
+// wheel): the wheelset's vertical and roll equilibrium fixes each wheel's total, the common
+// approach shares it among the wheel's patches; iterated until the shares settle. With one patch
+// per wheel it is EquilibriumNormalLoads, to the bit.
+void EquilibriumPatchLoads(const PatchLoad* left, int left_count, const PatchLoad* right,
+                           int right_count, double vertical_load_n, double roll_moment_n_m,
+                           double* left_loads_n, double* right_loads_n);
+
 }  // namespace wheelwear::vehicle

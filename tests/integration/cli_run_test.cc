@@ -157,7 +157,7 @@ TEST(CliRun, RouteCaseRunsTheRouteAndReportsItsSegments) {
   std::ofstream(dir.path() / "case.json")
       << R"({"wheel_profile":{"name":"aar-1in20"},"rail_profile":{"name":"rail-132re"},)"
          R"("track":{"measured":{"file":"rec.csv"}},"speed_m_per_s":20,)"
-         R"("route":{"file":"line.json"}})";
+         R"("route":{"file":"line.json"},"wear":{"scale_factor":0.003}})";
   const auto out = dir.path() / "out";
   const auto r = Cli({"run", (dir.path() / "case.json").string(), "--out", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;

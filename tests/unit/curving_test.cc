@@ -1,6 +1,7 @@
 // The truck in curves (sim/vehicle/half_car.cc with a track::Route): steady curving against
 // closed forms and limits, mirror symmetry, the leading outer wheel on its flange in a tight
 // curve, and the route's per-segment results adding up to the run's.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -37,7 +38,11 @@ Case CurveCase(double radius_m, CurveDirection direction, double cant_m, double 
                        .transition_m = 60}};
   c.dynamics.simulated_time_s = track::Route(c.route).run_time_s();
   c.dynamics_only = !wear;
-  c.wear.scale_factor = 0.03;
+  // The thesis' SC (0.03) makes a curve's leading outer flange, on which most of a curve's wear
+  // is made, lose millimetres per second of running (7 mm in 5 s at 0.01, 5.6 mm in 9 s at
+  // 0.001), and the thinned flange then lets its wheelset run off its table's 15 mm. 1e-4 still
+  // updates the profiles some hundred times in a run.
+  c.wear.scale_factor = 1e-4;
   return c;
 }
 
@@ -136,6 +141,24 @@ TEST(Curving, TightCurvePutsTheLeadingOuterWheelOnItsFlange) {
   EXPECT_LT(Last(r, "y_front_m"), Last(r, "y_rear_m"));  // further out
   // Nothing on the tangent before it.
   for (double f : r.segments[0].flange_contact_time_fraction) EXPECT_EQ(f, 0.0);
+  // On its flange the leading outer wheel runs on its tread as well (two patches, each loaded):
+  // the tread carries most of the wheel's vertical load, the flange the guidance.
+  const auto& h = r.history;
+  const auto col = [&h](const std::string& name) {
+    return static_cast<size_t>(std::find(h.columns.begin(), h.columns.end(), name) -
+                               h.columns.begin());
+  };
+  const size_t patches = col("RF_patches"), second = col("RF_second_normal_force_n");
+  const size_t angle = col("RF_contact_angle_rad"), normal = col("RF_normal_force_n");
+  ASSERT_LT(second, h.columns.size());
+  size_t two_point = 0, flange_rows = 0;
+  for (size_t i = 0; i < h.rows(); ++i) {
+    const double* row = &h.values[i * h.columns.size()];
+    if (row[angle] < 0.5 && row[patches] < 2) continue;
+    ++flange_rows;
+    if (row[patches] == 2 && row[second] > 0 && row[normal] > 0) ++two_point;
+  }
+  EXPECT_GT(two_point, flange_rows / 2) << two_point << " of " << flange_rows;
 }
 
 // The segments' wear adds up to each wheel's (every step is in one segment), and their times to
@@ -172,8 +195,8 @@ TEST(Curving, ThePureRollingOffsetRollsFreeOfLongitudinalCreep) {
     const double kappa = 1 / radius;
     auto mismatch = [&](double y) {
       const geometry::GeometryLookup l = table.Lookup(y);
-      return l.left_rolling_radius_m * (1 + l.right_arm_m * kappa) -
-             l.right_rolling_radius_m * (1 - l.left_arm_m * kappa);
+      return l.left.main().rolling_radius_m * (1 + l.right.main().arm_m * kappa) -
+             l.right.main().rolling_radius_m * (1 - l.left.main().arm_m * kappa);
     };
     double lo = -7e-3, hi = 0;  // out of a left curve: to the right
     ASSERT_LT(mismatch(lo) * mismatch(hi), 0.0);
@@ -182,12 +205,13 @@ TEST(Curving, ThePureRollingOffsetRollsFreeOfLongitudinalCreep) {
       (((mismatch(lo) < 0) == (mismatch(mid) < 0)) ? lo : hi) = mid;
     }
     const double y = 0.5 * (lo + hi);
-    const double r0 = table.Lookup(0).left_rolling_radius_m;
+    const double r0 = table.Lookup(0).left.main().rolling_radius_m;
     auto creep = [&](double at, bool left, double spin_perturbation) {
       const geometry::GeometryLookup g = table.Lookup(at);
-      const vehicle::ContactPoint p{left, left ? g.left_arm_m : g.right_arm_m,
-                                    left ? g.left_rolling_radius_m : g.right_rolling_radius_m,
-                                    left ? g.left_contact_angle_rad : g.right_contact_angle_rad};
+      const vehicle::ContactPoint p{
+          left, left ? g.left.main().arm_m : g.right.main().arm_m,
+          left ? g.left.main().rolling_radius_m : g.right.main().rolling_radius_m,
+          left ? g.left.main().contact_angle_rad : g.right.main().contact_angle_rad};
       vehicle::WheelsetMotion m;
       m.speed_m_per_s = 20;
       m.nominal_radius_m = r0;
@@ -210,7 +234,8 @@ TEST(Curving, ThePureRollingOffsetRollsFreeOfLongitudinalCreep) {
     // On the tread's cone the offset is near r0 a / (lambda R); the 1:20 AAR tread's conicity
     // near the centre is about 0.05 and grows out towards the flange.
     EXPECT_LT(y, 0.0);
-    EXPECT_NEAR(-y * 0.05 * radius / (r0 * 0.5 * (g.left_arm_m + g.right_arm_m)), 1.0, 0.35)
+    EXPECT_NEAR(-y * 0.05 * radius / (r0 * 0.5 * (g.left.main().arm_m + g.right.main().arm_m)), 1.0,
+                0.35)
         << radius;
   }
 }

@@ -60,7 +60,7 @@ void MakeRigidTruck(HalfCarParameters* p) {
 // tread patch of the empty car (a/b about 1.3 at nu = 0.3: 0.91).
 double KlingelTruckWavelength(const Rig& rig, const HalfCarModel& model) {
   const geometry::GeometryLookup g = rig.table.Lookup(0.0);
-  const double e = 0.5 * (g.left_arm_m + g.right_arm_m);
+  const double e = 0.5 * (g.left.main().arm_m + g.right.main().arm_m);
   const double r0 = model.nominal_radius_m(0);
   const double l = rig.setup.parameters.half_wheelbase_m;
   return 2 * kPi * std::sqrt(e * r0 / 0.05 * (1 + 0.91 * l * l / (e * e)));
@@ -220,19 +220,22 @@ LinearSystem LinearModel(const Rig& rig) {
   const geometry::GeometryLookup g0 = rig.table.Lookup(0.0);
   constexpr double dy = 2e-4;
   const geometry::GeometryLookup gp = rig.table.Lookup(dy), gm = rig.table.Lookup(-dy);
-  const double r0 = 0.5 * (g0.left_rolling_radius_m + g0.right_rolling_radius_m);
-  const double e = 0.5 * (g0.left_arm_m + g0.right_arm_m);
-  const double delta0 = g0.left_contact_angle_rad;
-  const double drl = (gp.left_rolling_radius_m - gm.left_rolling_radius_m) / (2 * dy);
-  const double drr = (gp.right_rolling_radius_m - gm.right_rolling_radius_m) / (2 * dy);
-  const double ddl = (gp.left_contact_angle_rad - gm.left_contact_angle_rad) / (2 * dy);
-  const double ddr = (gp.right_contact_angle_rad - gm.right_contact_angle_rad) / (2 * dy);
+  const double r0 = 0.5 * (g0.left.main().rolling_radius_m + g0.right.main().rolling_radius_m);
+  const double e = 0.5 * (g0.left.main().arm_m + g0.right.main().arm_m);
+  const double delta0 = g0.left.main().contact_angle_rad;
+  const double drl = (gp.left.main().rolling_radius_m - gm.left.main().rolling_radius_m) / (2 * dy);
+  const double drr =
+      (gp.right.main().rolling_radius_m - gm.right.main().rolling_radius_m) / (2 * dy);
+  const double ddl =
+      (gp.left.main().contact_angle_rad - gm.left.main().contact_angle_rad) / (2 * dy);
+  const double ddr =
+      (gp.right.main().contact_angle_rad - gm.right.main().contact_angle_rad) / (2 * dy);
   const double dphi = (gp.roll_rad - gm.roll_rad) / (2 * dy);
   const double w = WheelsetLoadN(p);
   const double n0 = 0.5 * w / std::cos(delta0);
-  const contact::HertzResult h =
-      contact::CalcWheelRailHertz(r0, delta0, g0.left_wheel_radius_m, g0.left_rail_radius_m, n0,
-                                  mat.youngs_modulus_pa, mat.poisson_ratio);
+  const contact::HertzResult h = contact::CalcWheelRailHertz(
+      r0, delta0, g0.left.main().wheel_radius_m, g0.left.main().rail_radius_m, n0,
+      mat.youngs_modulus_pa, mat.poisson_ratio);
   const double c = std::sqrt(h.patch.a_m * h.patch.b_m);
   const contact::KalkerCoefficients k =
       contact::CalcKalkerCoefficients(h.patch.a_m / h.patch.b_m, mat.poisson_ratio);

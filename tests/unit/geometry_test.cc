@@ -134,7 +134,7 @@ TEST(Geometry, LookupInterpolatesTheTable) {
   const GeometryRow& r = t.rows()[180];
   const GeometryLookup at = t.Lookup(r.y_w_m);
   EXPECT_NEAR(at.delta_r_m, r.delta_r_m, 1e-15);
-  EXPECT_NEAR(at.left_contact_angle_rad, r.left.main.contact_angle_rad, 1e-15);
+  EXPECT_NEAR(at.left.main().contact_angle_rad, r.left.main.contact_angle_rad, 1e-15);
   const GeometryLookup mid = t.Lookup(r.y_w_m + 0.5 * t.step_m());
   EXPECT_NEAR(mid.delta_r_m, 0.5 * (r.delta_r_m + t.rows()[181].delta_r_m), 1e-15);
   // Clamped beyond the table.
@@ -163,16 +163,16 @@ TEST(Geometry, LazyTableIsTheFullTableWhateverTheOrderOfLookups) {
       EXPECT_EQ(a.roll_rad, f.roll_rad) << row.y_w_m;
       EXPECT_EQ(a.roll_slope, f.roll_slope) << row.y_w_m;
       EXPECT_EQ(a.delta_r_m, f.delta_r_m) << row.y_w_m;
-      EXPECT_EQ(a.left_contact_angle_rad, f.left_contact_angle_rad) << row.y_w_m;
-      EXPECT_EQ(a.right_wheel_y_m, f.right_wheel_y_m) << row.y_w_m;
-      EXPECT_EQ(a.left_rail_radius_m, f.left_rail_radius_m) << row.y_w_m;
+      EXPECT_EQ(a.left.main().contact_angle_rad, f.left.main().contact_angle_rad) << row.y_w_m;
+      EXPECT_EQ(a.right.main().wheel_y_m, f.right.main().wheel_y_m) << row.y_w_m;
+      EXPECT_EQ(a.left.main().rail_radius_m, f.left.main().rail_radius_m) << row.y_w_m;
     }
     for (size_t k = 0; k < n; ++k) {
       const double y = full.rows()[k].y_w_m;
       const GeometryLookup a = outwards.Lookup(y), b = inwards.Lookup(y);
       EXPECT_EQ(a.roll_rad, b.roll_rad) << y;
       EXPECT_EQ(a.delta_r_m, b.delta_r_m) << y;
-      EXPECT_EQ(a.left_rolling_radius_m, b.left_rolling_radius_m) << y;
+      EXPECT_EQ(a.left.main().rolling_radius_m, b.left.main().rolling_radius_m) << y;
     }
     // The geometry it came from may change afterwards: the lazy table keeps its own copy.
     WheelsetGeometry changed = g;

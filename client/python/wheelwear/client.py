@@ -221,6 +221,7 @@ def result_dict(r) -> Dict[str, Any]:
                 "front": r.flange_contact_time_fraction_front,
                 "rear": r.flange_contact_time_fraction_rear,
             },
+            "dropped_patch_steps": r.dropped_patch_steps,
         },
         "wheels": _wheels_dict(r.wheels),
         **({"life": _life_dict(r.life)} if r.HasField("life") else {}),
