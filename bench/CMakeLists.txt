@@ -1,7 +1,8 @@
 # Benchmarks (Google Benchmark); built with -DWHEELWEAR_BUILD_BENCH=ON, run on purpose:
 #   ./build/bench/contact_bench
 add_executable(contact_bench contact_bench.cc)
-target_link_libraries(contact_bench PRIVATE wheelwear_sim benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(contact_bench PRIVATE wheelwear_sim wheelwear_jobspec benchmark::benchmark
+  benchmark::benchmark_main)
 wheelwear_project_target(contact_bench)
 
 add_executable(geometry_bench geometry_bench.cc)

@@ -5,6 +5,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "jobspec/wheelset_contact.h"
 #include "sim/contact/fastsim.h"
 #include "sim/contact/hertz.h"
 #include "sim/contact/kalker.h"
@@ -82,6 +83,25 @@ void BM_KalkerCoefficients(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_KalkerCoefficients);
+
+// `wheelwear wheelset-contact` in process: both wheels of the thesis' wheelset at one position
+// (its profiles prepared, two rows solved, every patch pressed to its load by Hertz and FASTSIM
+// 20 x 20): at 3 mm on the treads, and at 8 mm on the left flange.
+void BM_WheelsetContact(benchmark::State& state) {
+  wheelwear::v1::EvaluateWheelsetContactRequest r;
+  r.mutable_left_wheel()->set_name("aar-1in20");
+  r.mutable_left_rail()->set_name("rail-132re");
+  r.set_shift_m(static_cast<double>(state.range(0)) * 1e-3);
+  r.set_yaw_rad(2e-3);
+  r.set_vertical_load_n(60e3);
+  r.set_speed_m_per_s(20);
+  const jobspec::ProfileLookup lookup = jobspec::BuiltinProfiles();
+  for (auto _ : state) {
+    wheelwear::v1::EvaluateWheelsetContactResponse out;
+    benchmark::DoNotOptimize(jobspec::EvaluateWheelsetContact(r, lookup, &out));
+  }
+}
+BENCHMARK(BM_WheelsetContact)->Arg(3)->Arg(8)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace wheelwear::contact

@@ -1,7 +1,8 @@
 # wheelwear_client: talking to the daemon and the command implementations; wheelwear: the CLI.
 add_library(wheelwear_client STATIC
   cli.cc connection.cc server_commands.cc contact_command.cc contact_output.cc svg_plot.cc
-  geometry_commands.cc run_command.cc run_outputs.cc call.cc job_commands.cc sweep_commands.cc summary.cc)
+  geometry_commands.cc run_command.cc run_outputs.cc call.cc job_commands.cc sweep_commands.cc summary.cc
+  wheelset_contact_command.cc)
 target_include_directories(wheelwear_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wheelwear_client
   PUBLIC wheelwear_proto wheelwear_sim wheelwear_jobspec wheelwear_version CLI11::CLI11

@@ -61,6 +61,7 @@ std::string ProgressBar(double fraction, int width = 30);
 
 void RegisterServerCommands(CLI::App& app, const GlobalOptions& global);
 void RegisterContactCommand(CLI::App& app);
+void RegisterWheelsetContactCommand(CLI::App& app, const GlobalOptions& global);
 void RegisterGeometryCommands(CLI::App& app);
 void RegisterRunCommand(CLI::App& app);
 void RegisterJobCommands(CLI::App& app, const GlobalOptions& global);

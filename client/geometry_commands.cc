@@ -60,14 +60,9 @@ struct GeometryOptionsCli {
 };
 
 geometry::TrackSetup Setup(const GeometryOptionsCli& o) {
-  geometry::TrackSetup t;  // the thesis' US set-up
-  if (o.setup == "en") {
-    // EN 15302 Annex E / the standard European set-up (docs/references.md section 4).
-    t.rail_gauge_m = 1.435;
-    t.gauge_depth_m = 0.014;
-    t.flange_back_distance_m = 1.360;
-    t.left_nominal_radius_m = t.right_nominal_radius_m = 0.46;
-  }
+  // The thesis' US set-up, or EN 15302's European one.
+  geometry::TrackSetup t =
+      o.setup == "en" ? geometry::EuropeanTrackSetup() : geometry::TrackSetup{};
   if (o.cant_rad) t.rail_cant_rad = *o.cant_rad;
   if (o.gauge_m) t.rail_gauge_m = *o.gauge_m;
   if (o.gauge_depth_m) t.gauge_depth_m = *o.gauge_depth_m;

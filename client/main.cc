@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
       "Example:\n  wheelwear health");
   RegisterServerCommands(app, global);
   RegisterContactCommand(app);
+  RegisterWheelsetContactCommand(app, global);
   RegisterGeometryCommands(app);
   RegisterRunCommand(app);
   RegisterJobCommands(app, global);

@@ -37,6 +37,9 @@ class WheelwearService final : public wheelwear::v1::Wheelwear::WithCallbackMeth
   grpc::Status EvaluateContact(grpc::ServerContext* context,
                                const wheelwear::v1::EvaluateContactRequest* request,
                                wheelwear::v1::EvaluateContactResponse* response) override;
+  grpc::Status EvaluateWheelsetContact(
+      grpc::ServerContext* context, const wheelwear::v1::EvaluateWheelsetContactRequest* request,
+      wheelwear::v1::EvaluateWheelsetContactResponse* response) override;
 
   grpc::Status SubmitJob(grpc::ServerContext* context, const v1::SubmitJobRequest* request,
                          v1::Job* response) override;

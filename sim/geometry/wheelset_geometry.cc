@@ -91,10 +91,20 @@ void ParabolicMinimum(double a, double b, double c, double* offset, double* valu
 
 }  // namespace
 
+TrackSetup EuropeanTrackSetup() {
+  TrackSetup t;
+  t.rail_gauge_m = 1.435;
+  t.gauge_depth_m = 0.014;
+  t.flange_back_distance_m = 1.360;
+  t.left_nominal_radius_m = t.right_nominal_radius_m = 0.46;
+  return t;
+}
+
 void WheelsetGeometry::PrepareWheel(Side* side, const profile::Profile& wheel,
                                     double nominal_radius) const {
   side->wheel = profile::SmoothProfile(wheel, options_.smoothing);
-  side->wheel_back_y = side->wheel.y_min();
+  side->wheel_back_y =
+      std::isnan(options_.flange_back_y_m) ? side->wheel.y_min() : options_.flange_back_y_m;
   side->wheel_z_taping = side->wheel.Z(0.0);
   side->taping_half_m = 0.5 * track_.flange_back_distance_m - side->wheel_back_y;
   side->nominal_radius = nominal_radius;

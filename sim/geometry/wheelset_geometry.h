@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -28,6 +29,10 @@ struct TrackSetup {
   double left_nominal_radius_m = 0.4191;   // at the taping line, 16.5 in
   double right_nominal_radius_m = 0.4191;
 };
+
+// The standard European set-up of EN 15302 Annex E (docs/references.md section 4): 1435 mm
+// gauge at 14 mm, 1360 mm back-to-back, 460 mm wheels, rails at 1:40.
+TrackSetup EuropeanTrackSetup();
 
 struct GeometryOptions {
   double max_shift_m = 0.015;
@@ -51,6 +56,8 @@ struct GeometryOptions {
   // tables). False holds it level (roll 0), each wheel at its own closest point: the convention
   // of the EN 15302 benchmark, whose reference Delta r functions it reproduces (docs/model.md).
   bool wheelset_roll = true;
+  // Where the flange back lies in the wheel profiles' own frames; NaN: each profile's smallest y.
+  double flange_back_y_m = std::numeric_limits<double>::quiet_NaN();
   profile::SmoothingOptions smoothing;
 };
 

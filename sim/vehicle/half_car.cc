@@ -12,7 +12,6 @@
 
 namespace wheelwear::vehicle {
 namespace {
-constexpr double kMaxConformity = 20.0;  // b/a
 constexpr double kFrictionBlendRad = 10.0 * std::numbers::pi / 180.0;
 }  // namespace
 
@@ -144,22 +143,9 @@ void HalfCarModel::SetTables(const geometry::ContactTable* front,
 
 contact::HertzResult HalfCarModel::PatchHertz(const geometry::PatchLookup& p, double normal_force_n,
                                               bool* conformal) const {
-  contact::HertzResult h = contact::CalcWheelRailHertz(
-      p.rolling_radius_m, p.contact_angle_rad, p.wheel_radius_m, p.rail_radius_m, normal_force_n,
-      setup_.material.youngs_modulus_pa, setup_.material.poisson_ratio);
-  // Conformal contact: no Hertz solution (a non-positive relative curvature), or a patch more
-  // than 20 times wider than long, beyond which one constant curvature across it (Hertz) and
-  // Kalker's coefficients no longer describe it: the case that stopped the thesis' program.
-  *conformal = !h.ok() || h.patch.b_m > kMaxConformity * h.patch.a_m;
-  if (!h.ok()) {
-    // Conformal contact: Hertz cannot serve. Carry on with the least curved convex patch (a
-    // relative transverse radius of 10 m) so that the step completes; the run reports it.
-    const double e_star = setup_.material.youngs_modulus_pa /
-                          (2 * (1 - setup_.material.poisson_ratio * setup_.material.poisson_ratio));
-    h = contact::CalcHertzFromCurvatures(0.5 * std::cos(p.contact_angle_rad) / p.rolling_radius_m,
-                                         0.05, normal_force_n, e_star);
-  }
-  return h;
+  return vehicle::PatchHertz(p.rolling_radius_m, p.contact_angle_rad, p.wheel_radius_m,
+                             p.rail_radius_m, normal_force_n, setup_.material.youngs_modulus_pa,
+                             setup_.material.poisson_ratio, conformal);
 }
 
 void HalfCarModel::EvaluateWheel(const geometry::PatchLookup& p, double normal_force_n,

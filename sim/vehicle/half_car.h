@@ -211,7 +211,7 @@ class HalfCarModel {
     double roll_moment_n_m;  // the load transfer the car body puts on it
   };
   Wheelset WheelsetForces(int index, const Kinematics& km, Snapshot* snapshot) const;
-  // Hertz for a patch, regularised where it cannot serve (`conformal` then true).
+  // vehicle::PatchHertz for a patch of the tables, in this model's material.
   contact::HertzResult PatchHertz(const geometry::PatchLookup& p, double normal_force_n,
                                   bool* conformal) const;
   // A patch's Hertz semi-axes and FASTSIM forces at `normal_force_n`, its creepages and friction

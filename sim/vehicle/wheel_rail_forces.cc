@@ -58,6 +58,23 @@ Wrench ContactWrench(const ContactFrame& frame, const ContactForces& forces) {
   return w;
 }
 
+contact::HertzResult PatchHertz(double rolling_radius_m, double contact_angle_rad,
+                                double wheel_transverse_radius_m, double rail_transverse_radius_m,
+                                double normal_force_n, double youngs_modulus_pa,
+                                double poisson_ratio, bool* conformal) {
+  constexpr double kMaxConformity = 20.0;  // b/a
+  contact::HertzResult h = contact::CalcWheelRailHertz(
+      rolling_radius_m, contact_angle_rad, wheel_transverse_radius_m, rail_transverse_radius_m,
+      normal_force_n, youngs_modulus_pa, poisson_ratio);
+  *conformal = !h.ok() || h.patch.b_m > kMaxConformity * h.patch.a_m;
+  if (!h.ok()) {
+    const double e_star = youngs_modulus_pa / (2 * (1 - poisson_ratio * poisson_ratio));
+    h = contact::CalcHertzFromCurvatures(0.5 * std::cos(contact_angle_rad) / rolling_radius_m, 0.05,
+                                         normal_force_n, e_star);
+  }
+  return h;
+}
+
 namespace {
 
 // The 2 x 2 equilibrium of two wheels whose unit loads put the wrenches `wl` and `wr` on the

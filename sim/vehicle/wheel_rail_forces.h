@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "sim/contact/hertz.h"
+
 namespace wheelwear::vehicle {
 
 // Where a wheel touches, from the contact tables.
@@ -80,6 +82,16 @@ std::array<double, 2> EquilibriumNormalLoads(const ContactFrame& left, const Con
                                              const ContactForces& left_per_newton,
                                              const ContactForces& right_per_newton,
                                              double vertical_load_n, double roll_moment_n_m = 0);
+
+// Hertz for a patch (contact::CalcWheelRailHertz) where it can serve. `conformal` is set where it
+// cannot: no solution (a non-positive relative curvature), or a patch more than 20 times wider
+// than long, beyond which one constant curvature across it and Kalker's coefficients no longer
+// describe it (the case that stopped the thesis' program). Without a solution the least curved
+// convex patch (a relative transverse radius of 10 m) stands in, so that a run completes.
+contact::HertzResult PatchHertz(double rolling_radius_m, double contact_angle_rad,
+                                double wheel_transverse_radius_m, double rail_transverse_radius_m,
+                                double normal_force_n, double youngs_modulus_pa,
+                                double poisson_ratio, bool* conformal);
 
 // One of a wheel's contact patches, for sharing its load (docs/model.md, "Several patches per
 // wheel"). The wheel approaches its rail by one vertical elastic approach d; a patch at vertical

@@ -69,6 +69,45 @@ TEST_F(DaemonTest, HealthIsServingThroughTheCli) {
   EXPECT_EQ(nested.exit_code, 0) << nested.err;
 }
 
+// `wheelset-contact` answers the same through the daemon's EvaluateWheelsetContact as in process,
+// to the byte, a profile file included (sent inline); bad input is refused naming the field.
+TEST_F(DaemonTest, WheelsetContactThroughTheDaemonIsTheLocalOne) {
+  const auto shown = Cli({"profiles", "show", "aar-1in20", "--format", "txt"});
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  const auto file = dir_.path() / "wheel.txt";
+  std::ofstream(file) << shown.out;
+  const std::vector<std::string> args = {"wheelset-contact",
+                                         "--wheel",
+                                         file.string(),
+                                         "--shift-m",
+                                         "0.008",
+                                         "--yaw-rad",
+                                         "0.004",
+                                         "--vertical-load-n",
+                                         "60000",
+                                         "--speed-m-per-s",
+                                         "20",
+                                         "--format",
+                                         "json"};
+  const auto local = Cli(args);
+  ASSERT_EQ(local.exit_code, 0) << local.err;
+  std::vector<std::string> remote_args = args;
+  remote_args.insert(remote_args.begin(), {"--server", daemon_->address()});
+  const auto remote = Cli(remote_args);
+  ASSERT_EQ(remote.exit_code, 0) << remote.err;
+  EXPECT_EQ(remote.out, local.out);
+  const auto j = nlohmann::json::parse(local.out);
+  ASSERT_GE(j["left"]["patches"].size(), 1u);
+  EXPECT_NEAR(j["left"]["vertical_force_n"].get<double>(), 60000.0, 1e-3);
+  EXPECT_EQ(j["left"]["patches"][0]["model"], "HERTZ");
+
+  const auto bad = Cli({"--server", daemon_->address(), "wheelset-contact", "--shift-m", "0",
+                        "--vertical-load-n", "-5", "--speed-m-per-s", "20"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("vertical_load_n: must be in (0, 1e7] N"));
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+}
+
 TEST_F(DaemonTest, CliReadsTheServerFromTheEnvironment) {
   const auto r = RunCommand({WHEELWEAR_BINARY, "health"}, std::chrono::seconds(30),
                             {"WHEELWEAR_SERVER=" + daemon_->address()});

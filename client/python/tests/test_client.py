@@ -57,6 +57,21 @@ class ClientTest(DaemonTestCase):
         job.delete()
         self.assertEqual(cli(self.d, "show", job.id).returncode, 2)
 
+    def test_wheelset_contact_is_the_clis(self):
+        args = ["--shift-m", "0.008", "--yaw-rad", "0.004", "--vertical-load-n", "60000"]
+        shown = cli(self.d, "wheelset-contact", *args, "--speed-m-per-s", "20", "--format", "json")
+        self.assertEqual(shown.returncode, 0, shown.stderr)
+        got = self.client.wheelset_contact(
+            shift_m=0.008, yaw_rad=0.004, vertical_load_n=60000, speed_m_per_s=20
+        )
+        self.assertEqual(got, json.loads(shown.stdout))
+        self.assertAlmostEqual(got["left"]["vertical_force_n"], 60000.0, delta=1e-3)
+        with self.assertRaises(wheelwear.WheelwearError) as e:
+            self.client.wheelset_contact(shift_m=0, vertical_load_n=-1, speed_m_per_s=20)
+        self.assertIn("vertical_load_n", str(e.exception))
+        with self.assertRaises(ValueError):
+            self.client.wheelset_contact(shift_m=0, vertical_load_n=1, speed_m_per_s=20, sped=1)
+
     def test_a_watch_survives_the_daemon_killed_and_restarted(self):
         job = self.client.submit(quickstart(simulated_time_s=8))
         seen = []

@@ -21,7 +21,7 @@ from google.protobuf import json_format
 from wheelwear.errors import WheelwearError
 
 try:
-    from wheelwear.v1 import job_pb2, profile_pb2, service_pb2, service_pb2_grpc
+    from wheelwear.v1 import contact_pb2, job_pb2, profile_pb2, service_pb2, service_pb2_grpc
 except ImportError as e:  # pragma: no cover - depends on the installation
     raise ImportError(
         "wheelwear: the generated modules wheelwear.v1.*_pb2 are missing: build the project "
@@ -690,6 +690,42 @@ class Client:
         )
         request = profile_pb2.UploadProfileRequest(profile=profile, overwrite=overwrite)
         return _message_dict(self._unary("UploadProfile", request))
+
+    # Tools.
+    def wheelset_contact(
+        self,
+        *,
+        shift_m: float,
+        vertical_load_n: float,
+        speed_m_per_s: float,
+        yaw_rad: float = 0.0,
+        wheel: str = "aar-1in20",
+        rail: str = "rail-132re",
+        right_wheel: Optional[str] = None,
+        right_rail: Optional[str] = None,
+        **options: Any,
+    ) -> Dict[str, Any]:
+        """Both wheels of a wheelset at a prescribed position (EvaluateWheelsetContact, as
+        `wheelwear wheelset-contact --format json`): the roll and height found, and each wheel's
+        patches with their loads, creepages and creep forces. Profiles are names the daemon knows
+        (built-in or stored); `options` are the request's other fields (track, flange_back_y_m,
+        pitch_rate_rad_per_s, friction_coefficient, shear_modulus_pa, poisson_ratio)."""
+        request = contact_pb2.EvaluateWheelsetContactRequest(
+            shift_m=shift_m,
+            yaw_rad=yaw_rad,
+            vertical_load_n=vertical_load_n,
+            speed_m_per_s=speed_m_per_s,
+            contact_model=contact_pb2.CONTACT_MODEL_HERTZ,
+        )
+        request.left_wheel.name = wheel
+        request.right_wheel.name = right_wheel or wheel
+        request.left_rail.name = rail
+        request.right_rail.name = right_rail or rail
+        try:
+            json_format.ParseDict(options, request, ignore_unknown_fields=False)
+        except json_format.ParseError as e:
+            raise ValueError(str(e)) from None
+        return _message_dict(self._unary("EvaluateWheelsetContact", request))
 
     def profiles(self) -> List[Dict[str, Any]]:
         """The stored profiles (without points)."""

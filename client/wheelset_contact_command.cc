@@ -1,0 +1,184 @@
+// wheelwear wheelset-contact: both wheels of a wheelset at a prescribed position. One request,
+// answered by the daemon's EvaluateWheelsetContact when one is named (--server or
+// $WHEELWEAR_SERVER) and by the same function in process otherwise.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <google/protobuf/util/json_util.h>
+
+#include "client/call.h"
+#include "client/cli.h"
+#include "jobspec/wheelset_contact.h"
+#include "sim/geometry/wheelset_geometry.h"
+#include "sim/profile/builtin.h"
+
+namespace wheelwear::client {
+namespace {
+
+namespace v1 = wheelwear::v1;
+
+struct WheelsetContactOptions {
+  std::string wheel = "aar-1in20";
+  std::string rail = "rail-132re";
+  std::string left_wheel, right_wheel, left_rail, right_rail;
+  std::string setup = "thesis";
+  std::optional<double> cant_rad, gauge_m, gauge_depth_m, flange_back_m, radius_m;
+  std::optional<double> flange_back_y_m, pitch_rate, mu, shear_modulus_pa, poisson;
+  double shift_m = 0, yaw_rad = 0, vertical_load_n = 0, speed_m_per_s = 0;
+  std::string contact_model = "hertz";
+  std::string format = "text";
+};
+
+// A built-in profile by name; a local file read here and sent inline (the daemon cannot read the
+// client's files); any other name as a name (a profile stored in the daemon).
+v1::ProfileRef Ref(const std::string& arg, profile::ProfileKind kind) {
+  v1::ProfileRef ref;
+  if (!profile::BuiltinProfile(arg) && std::filesystem::is_regular_file(arg)) {
+    *ref.mutable_inline_() = jobspec::ProfileToProto(ReadProfileFile(arg, kind, arg));
+  } else {
+    ref.set_name(arg);
+  }
+  return ref;
+}
+
+v1::EvaluateWheelsetContactRequest Request(const WheelsetContactOptions& o) {
+  using profile::ProfileKind;
+  v1::EvaluateWheelsetContactRequest r;
+  *r.mutable_left_wheel() = Ref(o.left_wheel.empty() ? o.wheel : o.left_wheel, ProfileKind::kWheel);
+  *r.mutable_right_wheel() =
+      Ref(o.right_wheel.empty() ? o.wheel : o.right_wheel, ProfileKind::kWheel);
+  *r.mutable_left_rail() = Ref(o.left_rail.empty() ? o.rail : o.left_rail, ProfileKind::kRail);
+  *r.mutable_right_rail() = Ref(o.right_rail.empty() ? o.rail : o.right_rail, ProfileKind::kRail);
+  v1::TrackGeometry* t = r.mutable_track();
+  if (o.setup == "en") {  // as `wheelwear geometry --setup en`
+    const geometry::TrackSetup en = geometry::EuropeanTrackSetup();
+    t->set_rail_gauge_m(en.rail_gauge_m);
+    t->set_gauge_depth_m(en.gauge_depth_m);
+    t->set_wheelset_gauge_m(en.flange_back_distance_m);
+    t->set_nominal_rolling_radius_m(en.left_nominal_radius_m);
+  }
+  if (o.cant_rad) t->set_rail_cant_rad(*o.cant_rad);
+  if (o.gauge_m) t->set_rail_gauge_m(*o.gauge_m);
+  if (o.gauge_depth_m) t->set_gauge_depth_m(*o.gauge_depth_m);
+  if (o.flange_back_m) t->set_wheelset_gauge_m(*o.flange_back_m);
+  if (o.radius_m) t->set_nominal_rolling_radius_m(*o.radius_m);
+  if (o.flange_back_y_m) r.set_flange_back_y_m(*o.flange_back_y_m);
+  r.set_shift_m(o.shift_m);
+  r.set_yaw_rad(o.yaw_rad);
+  r.set_vertical_load_n(o.vertical_load_n);
+  r.set_speed_m_per_s(o.speed_m_per_s);
+  if (o.pitch_rate) r.set_pitch_rate_rad_per_s(*o.pitch_rate);
+  if (o.mu) r.set_friction_coefficient(*o.mu);
+  if (o.shear_modulus_pa) r.set_shear_modulus_pa(*o.shear_modulus_pa);
+  if (o.poisson) r.set_poisson_ratio(*o.poisson);
+  r.set_contact_model(v1::CONTACT_MODEL_HERTZ);
+  return r;
+}
+
+void PrintText(const v1::EvaluateWheelsetContactResponse& r) {
+  std::printf("roll %.6f rad, axle %.4f mm from its centred height, pitch rate %.4f rad/s\n",
+              r.roll_rad(), r.vertical_m() * 1e3, r.pitch_rate_rad_per_s());
+  for (const auto* w : {&r.left(), &r.right()}) {
+    std::printf("%s wheel: vertical %.1f N, lateral %.1f N, approach %.4f mm\n",
+                w == &r.left() ? "left" : "right", w->vertical_force_n(), w->lateral_force_n(),
+                w->approach_m() * 1e3);
+    std::printf(
+        "  track_y_mm wheel_y_mm angle_deg      N_n   creep_x   creep_y spin_1pm     fx_n     fy_n"
+        "  p_max_mpa slip flags\n");
+    for (const auto& p : w->patches()) {
+      std::string flags;
+      for (const auto& f : p.flags()) flags += (flags.empty() ? "" : ",") + f;
+      std::printf("  %10.3f %10.3f %9.3f %8.1f %9.2e %9.2e %8.4f %8.1f %8.1f %10.1f %4.2f %s\n",
+                  p.track_lateral_m() * 1e3, p.wheel_lateral_m() * 1e3,
+                  p.contact_angle_rad() * 180 / 3.141592653589793, p.normal_force_n(),
+                  p.creepage().longitudinal(), p.creepage().lateral(), p.creepage().spin_per_m(),
+                  p.fx_n(), p.fy_n(), p.max_pressure_pa() / 1e6, p.slip_area_fraction(),
+                  flags.c_str());
+    }
+  }
+}
+
+void RunWheelsetContact(const WheelsetContactOptions& o, const GlobalOptions& global) {
+  const v1::EvaluateWheelsetContactRequest request = Request(o);
+  v1::EvaluateWheelsetContactResponse response;
+  const char* env = std::getenv("WHEELWEAR_SERVER");
+  if (global.server || (env != nullptr && *env != '\0')) {
+    response = Connect(global).Unary(&v1::Wheelwear::Stub::EvaluateWheelsetContact, request);
+  } else if (auto e =
+                 jobspec::EvaluateWheelsetContact(request, jobspec::BuiltinProfiles(), &response)) {
+    throw CommandError{kExitUsage, *e};
+  }
+  if (o.format == "json") {
+    google::protobuf::util::JsonPrintOptions options;
+    options.preserve_proto_field_names = true;
+    options.always_print_primitive_fields = true;
+    std::string text;
+    (void)google::protobuf::util::MessageToJsonString(response, &text, options);
+    std::cout << text << "\n";
+  } else {
+    PrintText(response);
+  }
+}
+
+}  // namespace
+
+void RegisterWheelsetContactCommand(CLI::App& app, const GlobalOptions& global) {
+  auto o = std::make_shared<WheelsetContactOptions>();
+  auto* cmd = app.add_subcommand(
+      "wheelset-contact",
+      "Evaluate both wheels of a wheelset at a given shift and yaw: every contact patch's load, "
+      "creepages and creep forces (through the daemon when --server is given)");
+  cmd->add_option("--wheel", o->wheel, "wheel profile, built-in name or file (both sides)")
+      ->capture_default_str();
+  cmd->add_option("--rail", o->rail, "rail profile, built-in name or file (both sides)")
+      ->capture_default_str();
+  cmd->add_option("--left-wheel", o->left_wheel, "left wheel, when the sides differ");
+  cmd->add_option("--right-wheel", o->right_wheel, "right wheel, when the sides differ");
+  cmd->add_option("--left-rail", o->left_rail, "left rail, when the sides differ");
+  cmd->add_option("--right-rail", o->right_rail, "right rail, when the sides differ");
+  cmd->add_option("--setup", o->setup, "thesis (US, 56.5 in) or en (1435 mm) track set-up")
+      ->check(CLI::IsMember({"thesis", "en"}))
+      ->capture_default_str();
+  cmd->add_option("--cant-rad", o->cant_rad, "rail cant, inward (default 1:40 = 0.025 rad)");
+  cmd->add_option("--rail-gauge-m", o->gauge_m, "rail gauge (m)");
+  cmd->add_option("--gauge-depth-m", o->gauge_depth_m,
+                  "depth below the top of rail where the gauge is measured (m)");
+  cmd->add_option("--flange-back-distance-m", o->flange_back_m, "wheel back-to-back (m)");
+  cmd->add_option("--flange-back-y-m", o->flange_back_y_m,
+                  "where the flange back lies in the wheel profile's frame (m; default its "
+                  "innermost point)");
+  cmd->add_option("--nominal-radius-m", o->radius_m, "wheel radius at the taping line (m)");
+  cmd->add_option("--shift-m", o->shift_m, "lateral shift of the wheelset, > 0 to the left (m)")
+      ->required();
+  cmd->add_option("--yaw-rad", o->yaw_rad, "yaw, > 0 anticlockwise seen from above (rad)")
+      ->capture_default_str();
+  cmd->add_option("--vertical-load-n", o->vertical_load_n,
+                  "vertical load each wheel is pressed onto its rail with (N)")
+      ->required();
+  cmd->add_option("--speed-m-per-s", o->speed_m_per_s, "running speed (m/s)")->required();
+  cmd->add_option("--pitch-rate-rad-per-s", o->pitch_rate,
+                  "the wheels' rotation rate, > 0 rolling forward (default V / nominal radius)");
+  cmd->add_option("--mu", o->mu, "friction coefficient (default 0.5)");
+  cmd->add_option("--shear-modulus-pa", o->shear_modulus_pa, "shear modulus G (default steel)");
+  cmd->add_option("--poisson", o->poisson, "Poisson's ratio (default 0.3)");
+  cmd->add_option("--contact-model", o->contact_model, "hertz (the only model yet)")
+      ->check(CLI::IsMember({"hertz"}))
+      ->capture_default_str();
+  cmd->add_option("--format", o->format, "text or json")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
+  cmd->footer(
+      "Frames: x forward, y to the left, z up. Forces are those the rail exerts on the wheel,\n"
+      "in each patch's contact plane (Kalker's signs). Example, the thesis' wheelset 8 mm to\n"
+      "the left, yawed 5 mrad, on its flange:\n"
+      "  wheelwear wheelset-contact --shift-m 0.008 --yaw-rad 0.005 --vertical-load-n 60000 \\\n"
+      "    --speed-m-per-s 20 --format json");
+  cmd->callback([o, &global]() { RunWheelsetContact(*o, global); });
+}
+
+}  // namespace wheelwear::client

@@ -1,0 +1,261 @@
+#include "jobspec/wheelset_contact.h"
+
+#include <array>
+#include <cmath>
+
+#include "sim/contact/fastsim.h"
+#include "sim/core/constants.h"
+#include "sim/core/field_error.h"
+#include "sim/core/units.h"
+#include "sim/geometry/wheelset_geometry.h"
+#include "sim/vehicle/wheel_rail_forces.h"
+
+namespace wheelwear::jobspec {
+namespace {
+
+namespace v1 = wheelwear::v1;
+using geometry::kMaxPatches;
+
+constexpr int kGrid = 20;  // FASTSIM cells per strip and strips, as `wheelwear contact`
+
+// One wheel's patches and their evaluation.
+struct Wheel {
+  bool left = true;
+  int n = 0;
+  std::array<geometry::ContactPoint, kMaxPatches> point;
+  std::array<vehicle::PatchLoad, kMaxPatches> load;
+  std::array<vehicle::Creepages, kMaxPatches> creep;
+  std::array<double, kMaxPatches> normal_n{};
+  std::array<contact::HertzResult, kMaxPatches> hertz;
+  std::array<bool, kMaxPatches> conformal{};
+  std::array<contact::FastsimTotals, kMaxPatches> totals;
+  std::array<double, kMaxPatches> slip_fraction{};
+  double vertical_n = 0, lateral_n = 0, approach_m = 0;
+};
+
+struct Material {
+  double youngs_pa, poisson, shear_pa, mu;
+};
+
+// The patches at their loads: Hertz, FASTSIM, and the wheel's force along `up` and the track's y.
+void Evaluate(const Material& m, const Eigen::Vector3d& up, Wheel* w) {
+  contact::Fastsim fastsim(kGrid, kGrid);
+  contact::FastsimField field(kGrid, kGrid);
+  w->vertical_n = w->lateral_n = 0;
+  for (int k = 0; k < w->n; ++k) {
+    const auto i = static_cast<size_t>(k);
+    w->totals[i] = {};
+    w->slip_fraction[i] = 0;
+    if (!(w->normal_n[i] > 0)) continue;
+    const geometry::ContactPoint& p = w->point[i];
+    w->hertz[i] = vehicle::PatchHertz(p.rolling_radius_m, p.contact_angle_rad,
+                                      p.wheel_transverse_radius_m, p.rail_transverse_radius_m,
+                                      w->normal_n[i], m.youngs_pa, m.poisson, &w->conformal[i]);
+    contact::FastsimInput in;
+    in.a_m = w->hertz[i].patch.a_m;
+    in.b_m = w->hertz[i].patch.b_m;
+    in.normal_force_n = w->normal_n[i];
+    in.friction_coefficient = m.mu;
+    in.creep_x = w->creep[i].longitudinal;
+    in.creep_y = w->creep[i].lateral;
+    in.spin_per_m = w->creep[i].spin_per_m;
+    in.shear_modulus_pa = m.shear_pa;
+    in.poisson_ratio = m.poisson;
+    fastsim.CalcField(in, &field);
+    w->totals[i] = field.totals;
+    w->slip_fraction[i] = field.slip_area_fraction;
+    const vehicle::Wrench f = vehicle::ContactWrench(
+        w->load[i].frame,
+        {w->normal_n[i], field.totals.fx_n, field.totals.fy_n, field.totals.mz_n_m});
+    w->vertical_n += f.force_n.dot(up);
+    w->lateral_n += f.force_n.y();
+  }
+}
+
+// Presses the wheel onto its rail until its force along `up` is `load_n`: the patches share
+// each trial total by their common approach (vehicle::SplitWheelLoad), and the total is scaled
+// by the load over the force found, which converges as the creep forces' share of the vertical
+// changes little with the load.
+std::optional<std::string> Press(const Material& m, const Eigen::Vector3d& up, double load_n,
+                                 Wheel* w) {
+  double total = load_n / std::max(0.1, w->load[0].frame.normal.dot(up));
+  for (int it = 0; it < 60; ++it) {
+    vehicle::SplitWheelLoad(w->load.data(), w->n, total, w->normal_n.data());
+    Evaluate(m, up, w);
+    if (!(w->vertical_n > 0)) {
+      return std::string(w->left ? "left" : "right") +
+             " wheel: its creep forces lift it off its rail at this position (flange climb): no "
+             "normal load carries vertical_load_n";
+    }
+    const double next = total * load_n / w->vertical_n;
+    const bool done = std::abs(next - total) <= 1e-12 * total;
+    total = next;
+    if (done) break;
+  }
+  vehicle::SplitWheelLoad(w->load.data(), w->n, total, w->normal_n.data());
+  Evaluate(m, up, w);
+  // The approach from the closest loaded patch's Hertz approach along its normal.
+  for (int k = 0; k < w->n; ++k) {
+    const auto i = static_cast<size_t>(k);
+    if (!(w->normal_n[i] > 0)) continue;
+    w->approach_m = w->load[i].gap_m +
+                    w->hertz[i].patch.approach_m / std::cos(w->load[i].frame.plane_angle_rad);
+    break;
+  }
+  return std::nullopt;
+}
+
+void Output(const Wheel& w, double shift_m, v1::WheelsetContactWheel* out) {
+  out->set_vertical_force_n(w.vertical_n);
+  out->set_lateral_force_n(w.lateral_n);
+  out->set_approach_m(w.approach_m);
+  for (int k = 0; k < w.n; ++k) {
+    const auto i = static_cast<size_t>(k);
+    if (!(w.normal_n[i] > 0)) continue;
+    const geometry::ContactPoint& p = w.point[i];
+    v1::WheelsetContactPatch* q = out->add_patches();
+    q->set_track_lateral_m(shift_m + w.load[i].frame.position_m.y());
+    q->set_rail_lateral_m(p.rail_y_m);
+    q->set_wheel_lateral_m(p.wheel_y_m);
+    q->set_contact_angle_rad(p.contact_angle_rad);
+    q->set_normal_force_n(w.normal_n[i]);
+    q->mutable_creepage()->set_longitudinal(w.creep[i].longitudinal);
+    q->mutable_creepage()->set_lateral(w.creep[i].lateral);
+    q->mutable_creepage()->set_spin_per_m(w.creep[i].spin_per_m);
+    q->set_fx_n(w.totals[i].fx_n);
+    q->set_fy_n(w.totals[i].fy_n);
+    q->set_mz_n_m(w.totals[i].mz_n_m);
+    const contact::HertzPatch& h = w.hertz[i].patch;
+    q->set_a_m(h.a_m);
+    q->set_b_m(h.b_m);
+    q->set_area_m2(units::kPi * h.a_m * h.b_m);
+    q->set_max_pressure_pa(h.p0_pa);
+    q->set_slip_area_fraction(w.slip_fraction[i]);
+    q->set_model("HERTZ");
+    if (w.conformal[i]) q->add_flags("beyond_validity");
+  }
+}
+
+std::optional<std::string> Check(bool ok, const char* field, const char* reason, double value) {
+  if (ok) return std::nullopt;
+  return FieldError(field, reason, value);
+}
+
+}  // namespace
+
+std::optional<std::string> EvaluateWheelsetContact(const v1::EvaluateWheelsetContactRequest& r,
+                                                   const ProfileLookup& lookup,
+                                                   v1::EvaluateWheelsetContactResponse* response) {
+  geometry::TrackSetup track;
+  if (auto e = ToTrackSetup(r.track(), &track)) {
+    return "track." + e->substr(e->find('.') + 1);  // the request's field is `track`
+  }
+  const Material m{
+      .youngs_pa = 0,
+      .poisson = r.has_poisson_ratio() ? r.poisson_ratio() : constants::kSteelPoissonRatio,
+      .shear_pa =
+          r.has_shear_modulus_pa() ? r.shear_modulus_pa() : constants::kSteelShearModulus_pa,
+      .mu = r.has_friction_coefficient() ? r.friction_coefficient() : 0.5};
+  for (auto e : {
+           Check(std::abs(r.shift_m()) <= 0.05, "shift_m", "must be within +/-0.05 m", r.shift_m()),
+           Check(std::abs(r.yaw_rad()) <= 0.1, "yaw_rad", "must be within +/-0.1 rad", r.yaw_rad()),
+           Check(r.vertical_load_n() > 0 && r.vertical_load_n() <= 1e7, "vertical_load_n",
+                 "must be in (0, 1e7] N", r.vertical_load_n()),
+           Check(r.speed_m_per_s() > 0 && r.speed_m_per_s() <= 100, "speed_m_per_s",
+                 "must be in (0, 100] m/s", r.speed_m_per_s()),
+           Check(!r.has_pitch_rate_rad_per_s() ||
+                     (r.pitch_rate_rad_per_s() > 0 && r.pitch_rate_rad_per_s() < 1e4),
+                 "pitch_rate_rad_per_s", "must be positive (rolling forward), below 1e4 rad/s",
+                 r.pitch_rate_rad_per_s()),
+           Check(m.mu >= 0 && m.mu <= 2, "friction_coefficient", "must be in [0, 2]", m.mu),
+           Check(m.shear_pa > 1e9 && m.shear_pa < 1e12, "shear_modulus_pa",
+                 "must be in (1e9, 1e12) Pa", m.shear_pa),
+           Check(m.poisson >= 0 && m.poisson < 0.5, "poisson_ratio", "must be in [0, 0.5)",
+                 m.poisson),
+           Check(r.contact_model() == v1::CONTACT_MODEL_UNSPECIFIED ||
+                     r.contact_model() == v1::CONTACT_MODEL_HERTZ,
+                 "contact_model", "must be CONTACT_MODEL_HERTZ (the only model yet)",
+                 r.contact_model()),
+       }) {
+    if (e) return e;
+  }
+  using profile::ProfileKind;
+  profile::Profile p[4];
+  const v1::ProfileRef* refs[4] = {&r.left_wheel(), &r.right_wheel(), &r.left_rail(),
+                                   &r.right_rail()};
+  const char* fields[4] = {"left_wheel", "right_wheel", "left_rail", "right_rail"};
+  for (int i = 0; i < 4; ++i) {
+    const int from = i % 2 == 1 && refs[i]->ref_case() == v1::ProfileRef::REF_NOT_SET ? i - 1 : i;
+    if (auto e = ResolveProfile(*refs[from], i < 2 ? ProfileKind::kWheel : ProfileKind::kRail,
+                                fields[from], lookup, &p[i])) {
+      return e;
+    }
+  }
+  geometry::GeometryOptions options;
+  options.flange_onsets = false;
+  if (r.has_flange_back_y_m()) {
+    for (int i = 0; i < 2; ++i) {
+      const double y = r.flange_back_y_m();
+      if (!(y >= p[i].y_m.front() && y < p[i].y_m.back())) {
+        return FieldError("flange_back_y_m",
+                          std::string("must lie on the ") + fields[i] + " profile, in [" +
+                              std::to_string(p[i].y_m.front()) + ", " +
+                              std::to_string(p[i].y_m.back()) + ") m",
+                          y);
+      }
+    }
+    options.flange_back_y_m = r.flange_back_y_m();
+  }
+  const geometry::WheelsetGeometry g(p[0], p[1], p[2], p[3], track, options);
+  const geometry::GeometryRow row = g.CalcRow(r.shift_m());
+  const geometry::GeometryRow centre = g.CalcRow(0.0);
+
+  const double v = r.speed_m_per_s();
+  const double r0 = track.left_nominal_radius_m;
+  const double omega = r.has_pitch_rate_rad_per_s() ? r.pitch_rate_rad_per_s() : v / r0;
+  vehicle::WheelsetMotion motion;
+  motion.speed_m_per_s = v;
+  motion.nominal_radius_m = v / omega;  // Omega = V / r0 + beta', beta' = 0
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  Material mat = m;
+  mat.youngs_pa = 2 * m.shear_pa * (1 + m.poisson);
+  std::array<Wheel, 2> wheels;
+  for (int side = 0; side < 2; ++side) {
+    Wheel& w = wheels[static_cast<size_t>(side)];
+    const geometry::SideContact& s = side == 0 ? row.left : row.right;
+    w.left = side == 0;
+    w.n = 1 + s.other_count;
+    for (int k = 0; k < w.n; ++k) {
+      const auto i = static_cast<size_t>(k);
+      w.point[i] = k == 0 ? s.main : s.others[i - 1];
+      const geometry::ContactPoint& c = w.point[i];
+      vehicle::PatchLoad& pl = w.load[i];
+      pl.frame = vehicle::MakeContactFrame(
+          {w.left, c.lateral_arm_m, c.rolling_radius_m, c.contact_angle_rad}, row.roll_rad,
+          r.yaw_rad());
+      pl.gap_m = c.gap_m;
+      pl.ridge_m = c.ridge_m;
+      bool conformal = false;
+      pl.compliance_m_per_n23 =
+          vehicle::PatchHertz(c.rolling_radius_m, c.contact_angle_rad, c.wheel_transverse_radius_m,
+                              c.rail_transverse_radius_m, 1.0, mat.youngs_pa, mat.poisson,
+                              &conformal)
+              .patch.approach_m;
+      w.creep[i] = vehicle::ExactCreepages(pl.frame, motion);
+    }
+    if (auto e = Press(mat, up, r.vertical_load_n(), &w)) return e;
+  }
+  // The elastic approaches lower each wheel by its own: the axle drops by their mean and rolls
+  // by their difference over the distance between the wheels' closest contacts.
+  const Wheel &l = wheels[0], &rt = wheels[1];
+  const double span = row.left.main.lateral_arm_m + row.right.main.lateral_arm_m;
+  response->set_roll_rad(row.roll_rad - (l.approach_m - rt.approach_m) / span);
+  response->set_vertical_m(row.vertical_m - centre.vertical_m -
+                           0.5 * (l.approach_m + rt.approach_m));
+  response->set_pitch_rate_rad_per_s(omega);
+  Output(l, r.shift_m(), response->mutable_left());
+  Output(rt, r.shift_m(), response->mutable_right());
+  return std::nullopt;
+}
+
+}  // namespace wheelwear::jobspec

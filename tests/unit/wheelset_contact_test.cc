@@ -1,0 +1,186 @@
+// Both wheels of a wheelset at a prescribed position (jobspec/wheelset_contact.h; issue 17,
+// part 4). References: each wheel's vertical force projected here by hand from the patches'
+// normal and lateral forces at their plane angles (the figure of a wheel on an inclined plane),
+// mirror symmetry, the rigid-slip creepages' closed forms on the tread, full slip giving mu N,
+// and an equivalent placement of the wheels (a flange back moved by 1 mm on each wheel is a
+// back-to-back 2 mm shorter).
+#include "jobspec/wheelset_contact.h"
+
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sim/core/constants.h"
+
+namespace wheelwear::jobspec {
+namespace {
+
+namespace v1 = wheelwear::v1;
+
+v1::EvaluateWheelsetContactRequest Request(double shift_m, double yaw_rad = 0) {
+  v1::EvaluateWheelsetContactRequest r;
+  r.mutable_left_wheel()->set_name("aar-1in20");
+  r.mutable_left_rail()->set_name("rail-132re");
+  r.set_shift_m(shift_m);
+  r.set_yaw_rad(yaw_rad);
+  r.set_vertical_load_n(60e3);
+  r.set_speed_m_per_s(20);
+  return r;
+}
+
+v1::EvaluateWheelsetContactResponse Evaluate(const v1::EvaluateWheelsetContactRequest& r) {
+  v1::EvaluateWheelsetContactResponse out;
+  const auto e = EvaluateWheelsetContact(r, BuiltinProfiles(), &out);
+  EXPECT_FALSE(e.has_value()) << *e;
+  return out;
+}
+
+// At zero yaw the lateral direction of a contact plane inclined by gamma is (0, cos, +/-sin):
+// the vertical force is N cos(gamma) + fy sin(gamma) on the left, N cos(gamma) - fy sin(gamma)
+// on the right, gamma = delta +/- roll.
+double VerticalByHand(const v1::WheelsetContactWheel& w, bool left, double roll) {
+  double sum = 0;
+  for (const auto& p : w.patches()) {
+    const double g = p.contact_angle_rad() + (left ? roll : -roll);
+    sum += p.normal_force_n() * std::cos(g) + (left ? 1 : -1) * p.fy_n() * std::sin(g);
+  }
+  return sum;
+}
+
+TEST(WheelsetContact, EachWheelIsPressedToItsLoad) {
+  for (const double shift : {0.0, 0.004, -0.006, 0.0085}) {
+    const auto r = Evaluate(Request(shift));
+    // The roll the response reports includes the approaches' difference; the frames are at the
+    // rigid roll, which differs from it by less than 1e-3 rad here.
+    EXPECT_NEAR(VerticalByHand(r.left(), true, r.roll_rad()), 60e3, 60e3 * 2e-3) << shift;
+    EXPECT_NEAR(VerticalByHand(r.right(), false, r.roll_rad()), 60e3, 60e3 * 2e-3) << shift;
+    EXPECT_NEAR(r.left().vertical_force_n(), 60e3, 1e-6);
+    EXPECT_NEAR(r.right().vertical_force_n(), 60e3, 1e-6);
+  }
+}
+
+TEST(WheelsetContact, ACentredWheelsetIsItsOwnMirrorImage) {
+  const auto r = Evaluate(Request(0.0));
+  ASSERT_EQ(r.left().patches_size(), r.right().patches_size());
+  EXPECT_NEAR(r.roll_rad(), 0.0, 1e-12);
+  for (int k = 0; k < r.left().patches_size(); ++k) {
+    const auto &l = r.left().patches(k), &q = r.right().patches(k);
+    EXPECT_NEAR(l.track_lateral_m(), -q.track_lateral_m(), 1e-12);
+    EXPECT_NEAR(l.normal_force_n(), q.normal_force_n(), 1e-6);
+    EXPECT_NEAR(l.fx_n(), q.fx_n(), 1e-6);
+    EXPECT_NEAR(l.fy_n(), -q.fy_n(), 1e-6);
+    EXPECT_NEAR(l.creepage().spin_per_m(), -q.creepage().spin_per_m(), 1e-12);
+  }
+}
+
+// On the tread the rigid slip has the thesis' forms (B.17): turning at V over the contact's own
+// radius rolls free of longitudinal creep, and a small yaw psi gives the lateral creepage -psi.
+TEST(WheelsetContact, TreadCreepagesHaveTheClosedForms) {
+  auto probe = Evaluate(Request(0.0));
+  const double radius_guess = 0.4191;  // the thesis' nominal radius (16.5 in)
+  ASSERT_EQ(probe.left().patches_size(), 1);
+  auto request = Request(0.0, 2e-3);
+  // The contact's rolling radius, from the longitudinal creepage at the nominal pitch rate,
+  // (V - Omega r) / V = (r0 - r) / r0.
+  const double r_contact = radius_guess * (1 - probe.left().patches(0).creepage().longitudinal());
+  request.set_pitch_rate_rad_per_s(20.0 / r_contact);
+  const auto r = Evaluate(request);
+  const auto& p = r.left().patches(0);
+  // Free of it but for the yaw's second order, 1 - cos(psi) = 2e-6.
+  EXPECT_NEAR(p.creepage().longitudinal(), 0.0, 4e-6);
+  EXPECT_NEAR(p.creepage().lateral(), -2e-3, 2e-3 * 0.01);
+  // The spin of a coned wheel: -sin(delta) / r on the left (Omega sin delta over V).
+  EXPECT_NEAR(p.creepage().spin_per_m(), -std::sin(p.contact_angle_rad()) / r_contact,
+              1e-3 * std::abs(p.creepage().spin_per_m()));
+}
+
+// A yaw of 0.05 rad slides the tread patches entirely: the creep force is mu N.
+TEST(WheelsetContact, FullSlipGivesMuN) {
+  auto request = Request(0.0, 0.05);
+  request.set_friction_coefficient(0.3);
+  const auto r = Evaluate(request);
+  for (const auto* w : {&r.left(), &r.right()}) {
+    ASSERT_GE(w->patches_size(), 1);
+    const auto& p = w->patches(0);
+    EXPECT_GT(p.slip_area_fraction(), 0.99);
+    EXPECT_NEAR(std::hypot(p.fx_n(), p.fy_n()) / p.normal_force_n(), 0.3, 0.3 * 0.02);
+  }
+}
+
+// Towards its flange the left wheel touches on it at a steep angle, whose normal force exceeds
+// the load: the flange carries the wheelset's guidance.
+TEST(WheelsetContact, OnItsFlangeTheWheelCarriesTheGuidance) {
+  const auto r = Evaluate(Request(0.0085, 0.005));
+  double flange_n = 0;
+  for (const auto& p : r.left().patches()) {
+    if (p.contact_angle_rad() > constants::kFlangeContactAngle_rad) flange_n += p.normal_force_n();
+  }
+  EXPECT_GT(flange_n, 60e3);
+  EXPECT_LT(r.left().lateral_force_n(), -20e3);  // the rail pushes the wheelset back, to the right
+  EXPECT_GT(r.roll_rad(), 0.0);                  // the left wheel rides up its flange
+}
+
+// Near the flange's onset the left wheel runs on tread and flange at once.
+TEST(WheelsetContact, AtTheFlangeOnsetTwoPatchesCarryTheLoad) {
+  int two = 0;
+  for (double y = 0.0070; y < 0.0085; y += 5e-5) {
+    const auto r = Evaluate(Request(y));
+    if (r.left().patches_size() == 2) ++two;
+  }
+  EXPECT_GE(two, 1);
+}
+
+TEST(WheelsetContact, AFlangeBackMovedOnBothWheelsIsAShorterBackToBack) {
+  // The AAR 1:20 profile's innermost point, its flange back, lies at y = -69.85 mm; 1 mm further
+  // in on each wheel places the wheels as a back-to-back 2 mm shorter does.
+  constexpr double kBack = -0.06985, kBackToBack = 1.3462;
+  auto moved = Request(0.003, 1e-3), shorter = Request(0.003, 1e-3);
+  moved.mutable_track()->set_wheelset_gauge_m(kBackToBack);
+  moved.set_flange_back_y_m(kBack + 1e-3);
+  shorter.mutable_track()->set_wheelset_gauge_m(kBackToBack - 2e-3);
+  const auto a = Evaluate(moved), b = Evaluate(shorter), same = Evaluate(Request(0.003, 1e-3));
+  ASSERT_EQ(a.left().patches_size(), b.left().patches_size());
+  EXPECT_NEAR(a.roll_rad(), b.roll_rad(), 1e-9);
+  for (int k = 0; k < a.left().patches_size(); ++k) {
+    EXPECT_NEAR(a.left().patches(k).normal_force_n(), b.left().patches(k).normal_force_n(), 1e-3);
+    EXPECT_NEAR(a.left().patches(k).wheel_lateral_m(), b.left().patches(k).wheel_lateral_m(), 1e-9);
+    EXPECT_NEAR(a.left().patches(k).track_lateral_m(), b.left().patches(k).track_lateral_m(), 1e-9);
+  }
+  // And the move changes the answer (the test can fail): the wheels sit 1 mm further in.
+  EXPECT_GT(
+      std::abs(a.left().patches(0).wheel_lateral_m() - same.left().patches(0).wheel_lateral_m()),
+      1e-4);
+}
+
+TEST(WheelsetContact, BadInputNamesTheField) {
+  struct Bad {
+    const char* field;
+    void (*apply)(v1::EvaluateWheelsetContactRequest*);
+  };
+  const Bad cases[] = {
+      {"vertical_load_n",
+       [](v1::EvaluateWheelsetContactRequest* r) { r->set_vertical_load_n(-1); }},
+      {"speed_m_per_s", [](v1::EvaluateWheelsetContactRequest* r) { r->set_speed_m_per_s(0); }},
+      {"shift_m", [](v1::EvaluateWheelsetContactRequest* r) { r->set_shift_m(0.2); }},
+      {"yaw_rad", [](v1::EvaluateWheelsetContactRequest* r) { r->set_yaw_rad(1); }},
+      {"friction_coefficient",
+       [](v1::EvaluateWheelsetContactRequest* r) { r->set_friction_coefficient(-0.1); }},
+      {"flange_back_y_m", [](v1::EvaluateWheelsetContactRequest* r) { r->set_flange_back_y_m(1); }},
+      {"left_wheel.name",
+       [](v1::EvaluateWheelsetContactRequest* r) { r->mutable_left_wheel()->set_name("nope"); }},
+      {"track.rail_gauge_m",
+       [](v1::EvaluateWheelsetContactRequest* r) { r->mutable_track()->set_rail_gauge_m(3); }},
+  };
+  for (const Bad& b : cases) {
+    auto r = Request(0.0);
+    b.apply(&r);
+    v1::EvaluateWheelsetContactResponse out;
+    const auto e = EvaluateWheelsetContact(r, BuiltinProfiles(), &out);
+    ASSERT_TRUE(e.has_value()) << b.field;
+    EXPECT_EQ(e->rfind(b.field, 0), 0u) << *e;
+  }
+}
+
+}  // namespace
+}  // namespace wheelwear::jobspec
