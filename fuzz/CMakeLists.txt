@@ -13,7 +13,8 @@ set(fuzz_targets
   "route_json:wheelwear_jobspec:4096"
   "measured_track:wheelwear_sim:4096"
   "profile_file:wheelwear_sim:20000"
-  "stored_blobs:wheelwear_storage:20000")
+  "stored_blobs:wheelwear_storage:20000"
+  "wheelset_contact_request:wheelwear_jobspec:4096")
 
 add_custom_target(fuzz_all)
 foreach(entry ${fuzz_targets})

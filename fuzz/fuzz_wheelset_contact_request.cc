@@ -1,0 +1,21 @@
+// EvaluateWheelsetContact on a request as it comes off the wire (binary protobuf): validation,
+// then the evaluation itself for whatever passes it (built-in and inline profiles).
+#include <google/protobuf/stubs/logging.h>
+
+#include "fuzz/fuzz.h"
+#include "jobspec/wheelset_contact.h"
+#include "wheelwear/v1/contact.pb.h"
+
+WHEELWEAR_FUZZ_QUIET_PROTOBUF;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
+  using namespace wheelwear;
+  v1::EvaluateWheelsetContactRequest request;
+  if (!request.ParseFromArray(data, static_cast<int>(size))) return 0;
+  v1::EvaluateWheelsetContactResponse response;
+  if (auto error =
+          jobspec::EvaluateWheelsetContact(request, jobspec::BuiltinProfiles(), &response)) {
+    fuzz::ExpectMessage(*error, "EvaluateWheelsetContact");
+  }
+  return 0;
+}
