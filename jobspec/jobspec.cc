@@ -104,6 +104,23 @@ std::optional<std::string> ResolveProfile(const wheelwear::v1::ProfileRef& ref,
   return std::nullopt;
 }
 
+std::optional<std::string> ResolveWheelsetProfiles(const wheelwear::v1::ProfileRef& left_wheel,
+                                                   const wheelwear::v1::ProfileRef& right_wheel,
+                                                   const wheelwear::v1::ProfileRef& left_rail,
+                                                   const wheelwear::v1::ProfileRef& right_rail,
+                                                   const ProfileLookup& lookup,
+                                                   std::array<profile::Profile, 4>* out) {
+  const wheelwear::v1::ProfileRef* refs[4] = {&left_wheel, &right_wheel, &left_rail, &right_rail};
+  const char* fields[4] = {"left_wheel", "right_wheel", "left_rail", "right_rail"};
+  for (size_t i = 0; i < 4; ++i) {
+    const bool unset = refs[i]->ref_case() == wheelwear::v1::ProfileRef::REF_NOT_SET;
+    const size_t from = i % 2 == 1 && unset ? i - 1 : i;
+    const auto kind = i < 2 ? profile::ProfileKind::kWheel : profile::ProfileKind::kRail;
+    if (auto e = ResolveProfile(*refs[from], kind, fields[from], lookup, &(*out)[i])) return e;
+  }
+  return std::nullopt;
+}
+
 std::optional<std::string> ToTrackSetup(const wheelwear::v1::TrackGeometry& g,
                                         geometry::TrackSetup* track) {
   geometry::TrackSetup t = *track;

@@ -3,6 +3,7 @@
 // docs/model.md filled in. Shared by the CLI's local runs and the daemon.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
@@ -28,6 +29,15 @@ std::optional<std::string> ParseCaseJson(const std::string& json, wheelwear::v1:
 std::optional<std::string> ResolveProfile(const wheelwear::v1::ProfileRef& ref,
                                           profile::ProfileKind kind, const std::string& field,
                                           const ProfileLookup& lookup, profile::Profile* out);
+
+// The four profiles of a wheelset (left and right wheel, left and right rail), an unset right
+// one being its left one; errors name the field (`left_wheel`, `right_rail`, ...).
+std::optional<std::string> ResolveWheelsetProfiles(const wheelwear::v1::ProfileRef& left_wheel,
+                                                   const wheelwear::v1::ProfileRef& right_wheel,
+                                                   const wheelwear::v1::ProfileRef& left_rail,
+                                                   const wheelwear::v1::ProfileRef& right_rail,
+                                                   const ProfileLookup& lookup,
+                                                   std::array<profile::Profile, 4>* out);
 
 // The track of `g` over the defaults in `track` (unset fields keep them), validated; errors
 // name "track_geometry.<field>".

@@ -150,12 +150,11 @@ std::optional<std::string> EvaluateWheelsetContact(const v1::EvaluateWheelsetCon
   if (auto e = ToTrackSetup(r.track(), &track)) {
     return "track." + e->substr(e->find('.') + 1);  // the request's field is `track`
   }
-  const Material m{
-      .youngs_pa = 0,
-      .poisson = r.has_poisson_ratio() ? r.poisson_ratio() : constants::kSteelPoissonRatio,
-      .shear_pa =
-          r.has_shear_modulus_pa() ? r.shear_modulus_pa() : constants::kSteelShearModulus_pa,
-      .mu = r.has_friction_coefficient() ? r.friction_coefficient() : 0.5};
+  Material m{.youngs_pa = 0,  // from G and nu, below: one steel for both bodies
+             .poisson = r.has_poisson_ratio() ? r.poisson_ratio() : constants::kSteelPoissonRatio,
+             .shear_pa =
+                 r.has_shear_modulus_pa() ? r.shear_modulus_pa() : constants::kSteelShearModulus_pa,
+             .mu = r.has_friction_coefficient() ? r.friction_coefficient() : 0.5};
   for (auto e : {
            Check(std::abs(r.shift_m()) <= 0.05, "shift_m", "must be within +/-0.05 m", r.shift_m()),
            Check(std::abs(r.yaw_rad()) <= 0.1, "yaw_rad", "must be within +/-0.1 rad", r.yaw_rad()),
@@ -179,27 +178,20 @@ std::optional<std::string> EvaluateWheelsetContact(const v1::EvaluateWheelsetCon
        }) {
     if (e) return e;
   }
-  using profile::ProfileKind;
-  profile::Profile p[4];
-  const v1::ProfileRef* refs[4] = {&r.left_wheel(), &r.right_wheel(), &r.left_rail(),
-                                   &r.right_rail()};
-  const char* fields[4] = {"left_wheel", "right_wheel", "left_rail", "right_rail"};
-  for (int i = 0; i < 4; ++i) {
-    const int from = i % 2 == 1 && refs[i]->ref_case() == v1::ProfileRef::REF_NOT_SET ? i - 1 : i;
-    if (auto e = ResolveProfile(*refs[from], i < 2 ? ProfileKind::kWheel : ProfileKind::kRail,
-                                fields[from], lookup, &p[i])) {
-      return e;
-    }
+  std::array<profile::Profile, 4> p;
+  if (auto e = ResolveWheelsetProfiles(r.left_wheel(), r.right_wheel(), r.left_rail(),
+                                       r.right_rail(), lookup, &p)) {
+    return e;
   }
   geometry::GeometryOptions options;
   options.flange_onsets = false;
   if (r.has_flange_back_y_m()) {
-    for (int i = 0; i < 2; ++i) {
+    for (size_t i = 0; i < 2; ++i) {
       const double y = r.flange_back_y_m();
       if (!(y >= p[i].y_m.front() && y < p[i].y_m.back())) {
         return FieldError("flange_back_y_m",
-                          std::string("must lie on the ") + fields[i] + " profile, in [" +
-                              std::to_string(p[i].y_m.front()) + ", " +
+                          std::string("must lie on the ") + (i == 0 ? "left" : "right") +
+                              " wheel's profile, in [" + std::to_string(p[i].y_m.front()) + ", " +
                               std::to_string(p[i].y_m.back()) + ") m",
                           y);
       }
@@ -217,8 +209,7 @@ std::optional<std::string> EvaluateWheelsetContact(const v1::EvaluateWheelsetCon
   motion.speed_m_per_s = v;
   motion.nominal_radius_m = v / omega;  // Omega = V / r0 + beta', beta' = 0
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  Material mat = m;
-  mat.youngs_pa = 2 * m.shear_pa * (1 + m.poisson);
+  m.youngs_pa = 2 * m.shear_pa * (1 + m.poisson);
   std::array<Wheel, 2> wheels;
   for (int side = 0; side < 2; ++side) {
     Wheel& w = wheels[static_cast<size_t>(side)];
@@ -238,12 +229,11 @@ std::optional<std::string> EvaluateWheelsetContact(const v1::EvaluateWheelsetCon
       bool conformal = false;
       pl.compliance_m_per_n23 =
           vehicle::PatchHertz(c.rolling_radius_m, c.contact_angle_rad, c.wheel_transverse_radius_m,
-                              c.rail_transverse_radius_m, 1.0, mat.youngs_pa, mat.poisson,
-                              &conformal)
+                              c.rail_transverse_radius_m, 1.0, m.youngs_pa, m.poisson, &conformal)
               .patch.approach_m;
       w.creep[i] = vehicle::ExactCreepages(pl.frame, motion);
     }
-    if (auto e = Press(mat, up, r.vertical_load_n(), &w)) return e;
+    if (auto e = Press(m, up, r.vertical_load_n(), &w)) return e;
   }
   // The elastic approaches lower each wheel by its own: the axle drops by their mean and rolls
   // by their difference over the distance between the wheels' closest contacts.

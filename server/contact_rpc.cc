@@ -1,5 +1,6 @@
 #include "server/contact_rpc.h"
 
+#include <array>
 #include <cmath>
 
 #include "sim/contact/evaluate.h"
@@ -95,19 +96,11 @@ grpc::Status ComputeContactGeometry(const v1::ComputeContactGeometryRequest& req
       options.max_shift_m / options.shift_step_m > 20000) {
     return invalid("shift_step_m: must be in [1e-6 m, max_shift_m], at most 20000 shifts a side");
   }
-  using profile::ProfileKind;
-  profile::Profile p[4];
-  const v1::ProfileRef* refs[4] = {&request.left_wheel(), &request.right_wheel(),
-                                   &request.left_rail(), &request.right_rail()};
-  const char* fields[4] = {"left_wheel", "right_wheel", "left_rail", "right_rail"};
-  for (int i = 0; i < 4; ++i) {
-    // An unset right profile is the left one.
-    const int from = i % 2 == 1 && refs[i]->ref_case() == v1::ProfileRef::REF_NOT_SET ? i - 1 : i;
-    if (auto e =
-            jobspec::ResolveProfile(*refs[from], i < 2 ? ProfileKind::kWheel : ProfileKind::kRail,
-                                    fields[from], lookup, &p[i])) {
-      return invalid(*e);
-    }
+  std::array<profile::Profile, 4> p;
+  if (auto e =
+          jobspec::ResolveWheelsetProfiles(request.left_wheel(), request.right_wheel(),
+                                           request.left_rail(), request.right_rail(), lookup, &p)) {
+    return invalid(*e);
   }
   const geometry::WheelsetGeometry g(p[0], p[1], p[2], p[3], track, options);
   const geometry::ContactTable table = g.CalcTable();
