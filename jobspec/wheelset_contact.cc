@@ -37,10 +37,10 @@ struct Material {
   double youngs_pa, poisson, shear_pa, mu;
 };
 
-// The patches at their loads: Hertz, FASTSIM, and the wheel's force along `up` and the track's y.
-void Evaluate(const Material& m, const Eigen::Vector3d& up, Wheel* w) {
-  contact::Fastsim fastsim(kGrid, kGrid);
-  contact::FastsimField field(kGrid, kGrid);
+// The patches at their loads: Hertz, FASTSIM (in the scratch `field`), and the wheel's vertical
+// and lateral (track y) force.
+void Evaluate(const Material& m, contact::FastsimField* field, Wheel* w) {
+  const contact::Fastsim fastsim(kGrid, kGrid);
   w->vertical_n = w->lateral_n = 0;
   for (int k = 0; k < w->n; ++k) {
     const auto i = static_cast<size_t>(k);
@@ -61,27 +61,27 @@ void Evaluate(const Material& m, const Eigen::Vector3d& up, Wheel* w) {
     in.spin_per_m = w->creep[i].spin_per_m;
     in.shear_modulus_pa = m.shear_pa;
     in.poisson_ratio = m.poisson;
-    fastsim.CalcField(in, &field);
-    w->totals[i] = field.totals;
-    w->slip_fraction[i] = field.slip_area_fraction;
+    fastsim.CalcField(in, field);
+    w->totals[i] = field->totals;
+    w->slip_fraction[i] = field->slip_area_fraction;
     const vehicle::Wrench f = vehicle::ContactWrench(
         w->load[i].frame,
-        {w->normal_n[i], field.totals.fx_n, field.totals.fy_n, field.totals.mz_n_m});
-    w->vertical_n += f.force_n.dot(up);
+        {w->normal_n[i], field->totals.fx_n, field->totals.fy_n, field->totals.mz_n_m});
+    w->vertical_n += f.force_n.z();
     w->lateral_n += f.force_n.y();
   }
 }
 
-// Presses the wheel onto its rail until its force along `up` is `load_n`: the patches share
+// Presses the wheel onto its rail until its vertical force is `load_n`: the patches share
 // each trial total by their common approach (vehicle::SplitWheelLoad), and the total is scaled
 // by the load over the force found, which converges as the creep forces' share of the vertical
 // changes little with the load.
-std::optional<std::string> Press(const Material& m, const Eigen::Vector3d& up, double load_n,
+std::optional<std::string> Press(const Material& m, double load_n, contact::FastsimField* field,
                                  Wheel* w) {
-  double total = load_n / std::max(0.1, w->load[0].frame.normal.dot(up));
+  double total = load_n / std::max(0.1, w->load[0].frame.normal.z());
   for (int it = 0; it < 60; ++it) {
     vehicle::SplitWheelLoad(w->load.data(), w->n, total, w->normal_n.data());
-    Evaluate(m, up, w);
+    Evaluate(m, field, w);
     if (!(w->vertical_n > 0)) {
       return std::string(w->left ? "left" : "right") +
              " wheel: its creep forces lift it off its rail at this position (flange climb): no "
@@ -93,7 +93,7 @@ std::optional<std::string> Press(const Material& m, const Eigen::Vector3d& up, d
     if (done) break;
   }
   vehicle::SplitWheelLoad(w->load.data(), w->n, total, w->normal_n.data());
-  Evaluate(m, up, w);
+  Evaluate(m, field, w);
   // The approach from the closest loaded patch's Hertz approach along its normal.
   for (int k = 0; k < w->n; ++k) {
     const auto i = static_cast<size_t>(k);
@@ -207,8 +207,8 @@ std::optional<std::string> EvaluateWheelsetContact(const v1::EvaluateWheelsetCon
   const double omega = r.has_pitch_rate_rad_per_s() ? r.pitch_rate_rad_per_s() : v / r0;
   vehicle::WheelsetMotion motion;
   motion.speed_m_per_s = v;
-  motion.nominal_radius_m = v / omega;  // Omega = V / r0 + beta', beta' = 0
-  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  motion.nominal_radius_m = v / omega;        // Omega = V / r0 + beta', beta' = 0
+  contact::FastsimField field(kGrid, kGrid);  // scratch for every evaluation of the request
   m.youngs_pa = 2 * m.shear_pa * (1 + m.poisson);
   std::array<Wheel, 2> wheels;
   for (int side = 0; side < 2; ++side) {
@@ -233,7 +233,7 @@ std::optional<std::string> EvaluateWheelsetContact(const v1::EvaluateWheelsetCon
               .patch.approach_m;
       w.creep[i] = vehicle::ExactCreepages(pl.frame, motion);
     }
-    if (auto e = Press(m, up, r.vertical_load_n(), &w)) return e;
+    if (auto e = Press(m, r.vertical_load_n(), &field, &w)) return e;
   }
   // The elastic approaches lower each wheel by its own: the axle drops by their mean and rolls
   // by their difference over the distance between the wheels' closest contacts.

@@ -149,18 +149,26 @@ contact::HertzResult HalfCarModel::PatchHertz(const geometry::PatchLookup& p, do
 }
 
 void HalfCarModel::EvaluateWheel(const geometry::PatchLookup& p, double normal_force_n,
-                                 WheelContact* c) const {
+                                 const UnitPatch* unit, WheelContact* c) const {
   c->normal_force_n = normal_force_n;
   if (!(normal_force_n > 0)) {  // the wheel has lifted: no contact, no force
     c->fx_n = c->fy_n = c->mz_n_m = c->a_m = c->b_m = 0;
     return;
   }
-  const contact::HertzResult h = PatchHertz(p, normal_force_n, &c->conformal);
-  c->a_m = h.patch.a_m;
-  c->b_m = h.patch.b_m;
+  if (unit != nullptr) {
+    // Hertz's semi-axes grow as N^(1/3) at fixed curvatures, and their ratio (conformity) not.
+    const double scale = std::cbrt(normal_force_n);
+    c->a_m = unit->hertz.patch.a_m * scale;
+    c->b_m = unit->hertz.patch.b_m * scale;
+    c->conformal = unit->conformal;
+  } else {
+    const contact::HertzResult h = PatchHertz(p, normal_force_n, &c->conformal);
+    c->a_m = h.patch.a_m;
+    c->b_m = h.patch.b_m;
+  }
   contact::FastsimInput in;
-  in.a_m = h.patch.a_m;
-  in.b_m = h.patch.b_m;
+  in.a_m = c->a_m;
+  in.b_m = c->b_m;
   in.normal_force_n = normal_force_n;
   in.friction_coefficient = c->friction_coefficient;
   in.creep_x = c->creep_x;
@@ -222,6 +230,8 @@ HalfCarModel::Wheelset HalfCarModel::WheelsetForces(int index, const Kinematics&
     std::array<PatchLoad, kMax> load;
     std::array<double, kMax> n_n;
     std::array<const geometry::PatchLookup*, kMax> patch;
+    std::array<UnitPatch, kMax> unit;  // with several patches
+    const UnitPatch* unit_or_null(size_t i) const { return n > 1 ? &unit[i] : nullptr; }
   };
   std::array<Side, 2> sides;
   sides[0].lookup = &g.left;
@@ -255,9 +265,10 @@ HalfCarModel::Wheelset HalfCarModel::WheelsetForces(int index, const Kinematics&
       c.spin_per_m = k_c.spin_per_m;
       pl.gap_m = p.gap_m;
       pl.ridge_m = p.ridge_m;
-      if (side.n > 1) {  // the elastic approach shares the wheel's load
-        bool conformal = false;
-        pl.compliance_m_per_n23 = PatchHertz(p, 1.0, &conformal).patch.approach_m;
+      if (side.n > 1) {  // the elastic approach shares the wheel's load: Hertz at 1 N, once
+        UnitPatch& u = side.unit[static_cast<size_t>(k)];
+        u.hertz = PatchHertz(p, 1.0, &u.conformal);
+        pl.compliance_m_per_n23 = u.hertz.patch.approach_m;
       }
     }
   }
@@ -279,7 +290,7 @@ HalfCarModel::Wheelset HalfCarModel::WheelsetForces(int index, const Kinematics&
   for (Side& side : sides) {
     for (int k = 0; k < side.n; ++k) {
       const auto i = static_cast<size_t>(k);
-      EvaluateWheel(*side.patch[i], side.n_n[i], &side.c[i]);
+      EvaluateWheel(*side.patch[i], side.n_n[i], side.unit_or_null(i), &side.c[i]);
       const WheelContact& c = side.c[i];
       if (c.normal_force_n > 0) {
         const double per = 1.0 / c.normal_force_n;
@@ -295,7 +306,7 @@ HalfCarModel::Wheelset HalfCarModel::WheelsetForces(int index, const Kinematics&
       WheelContact* c = &side.c[i];
       const double n = side.n_n[i];
       if (!(c->normal_force_n > 0)) {
-        EvaluateWheel(*side.patch[i], n, c);  // touching down: evaluate afresh
+        EvaluateWheel(*side.patch[i], n, side.unit_or_null(i), c);  // touching down: afresh
       } else {
         const double f = n / c->normal_force_n;
         c->normal_force_n = n;

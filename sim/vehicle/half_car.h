@@ -214,9 +214,15 @@ class HalfCarModel {
   // vehicle::PatchHertz for a patch of the tables, in this model's material.
   contact::HertzResult PatchHertz(const geometry::PatchLookup& p, double normal_force_n,
                                   bool* conformal) const;
-  // A patch's Hertz semi-axes and FASTSIM forces at `normal_force_n`, its creepages and friction
-  // set.
-  void EvaluateWheel(const geometry::PatchLookup& p, double normal_force_n, WheelContact* c) const;
+  // A patch's Hertz at 1 N, from which its load's follows by N^(1/3) (a wheel with several).
+  struct UnitPatch {
+    contact::HertzResult hertz;
+    bool conformal = false;
+  };
+  // A patch's Hertz semi-axes (scaled from `unit` when given) and FASTSIM forces at
+  // `normal_force_n`, its creepages and friction set.
+  void EvaluateWheel(const geometry::PatchLookup& p, double normal_force_n, const UnitPatch* unit,
+                     WheelContact* c) const;
   // The car body's yaw relative to the track's tangent at the truck centre s_m: the body is the
   // chord to the other truck, 2 half_truck_centre_spacing_m behind. The centre plate turns by
   // Psi_T + Psi_W minus that.
