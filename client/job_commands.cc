@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -116,6 +117,29 @@ v1::WearHistory ReadWearHistory(const Call& call, const v1::GetWearHistoryReques
   return all;
 }
 
+// A wear run's depth along each wheel's profile into `r`. A run stored by an older daemon has
+// none: then wear_depth.csv is left out, with a note.
+void ReadWearDepth(const Call& call, const std::string& job_id, simulation::CaseResult* r) {
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + 10 * call.timeout);
+  v1::GetWearDepthRequest request;
+  request.set_job_id(job_id);
+  auto reader = call.stub->GetWearDepth(&context, request);
+  v1::WearDepth d;
+  std::optional<std::string> error;
+  while (!error && reader->Read(&d)) error = jobspec::AddWearDepth(d, r);
+  if (error) {
+    context.TryCancel();
+    throw CommandError{kExitUnreachable, "job " + job_id + ": its wear depth: " + *error};
+  }
+  const grpc::Status s = reader->Finish();
+  if (s.error_code() == grpc::StatusCode::FAILED_PRECONDITION) {
+    std::fprintf(stderr, "note: %s; wear_depth.csv is not written\n", s.error_message().c_str());
+    return;
+  }
+  if (!s.ok()) call.Fail(s);
+}
+
 simulation::CaseResult StoredRun(const Call& call, const v1::Job& job, const v1::Result& result) {
   simulation::CaseResult r;
   grpc::ClientContext context;
@@ -130,6 +154,7 @@ simulation::CaseResult StoredRun(const Call& call, const v1::Job& job, const v1:
     r.history.values.insert(r.history.values.end(), chunk.values().begin(), chunk.values().end());
   }
   if (grpc::Status s = reader->Finish(); !s.ok()) call.Fail(s);
+  if (result.wheels_size() > 0) ReadWearDepth(call, job.job_id(), &r);
   for (const auto& w : result.wheels()) {
     const int index = static_cast<int>(w.wheel()) - 1;
     if (index < 0 || index > 3) continue;
@@ -303,6 +328,11 @@ v1::JobState Watch(const GlobalOptions& global, const std::string& job_id, bool 
           j["rows"] = e.history().columns_size() > 0
                           ? e.history().values_size() / e.history().columns_size()
                           : 0;
+        } else if (e.has_wear_depth()) {
+          j["type"] = "wear_depth";
+          j["wheel"] = WheelName(e.wear_depth().wheel());
+          j["first_element"] = e.wear_depth().first_element();
+          j["elements"] = e.wear_depth().y_m_size();
         } else if (e.has_result()) {
           j["type"] = "result";
           j["result"] = ResultJson(e.result());

@@ -179,9 +179,8 @@ void WriteWearOutputs(const simulation::CaseResult& r, const simulation::Case& c
   }
 }
 
-// Every law's wear depth along each wheel's profile, in mm per 10^4 km run.
-// Each law's depth along each wheel's profile: one row per wheel and profile element (the
-// wheels' grids differ where they have their own profiles).
+// Each law's depth (mm per 10^4 km run) along each wheel's profile: one row per wheel and profile
+// element (the wheels' grids differ where they have their own profiles).
 void WriteWearDepthCsv(const simulation::CaseResult& r, const std::filesystem::path& file) {
   std::ofstream csv(file);
   csv << "wheel,y_m";
@@ -213,7 +212,11 @@ void WriteRunOutputs(const simulation::CaseResult& r, const wheelwear::v1::Resul
   if (ec) throw CommandError{kExitUsage, "cannot create " + out_dir + ": " + ec.message()};
   if (!c.dynamics_only) {
     WriteWearOutputs(r, c, out_dir);
-    WriteWearDepthCsv(r, std::filesystem::path(out_dir) / "wear_depth.csv");
+    // A fetched run stored by an older daemon has no depths.
+    if (std::any_of(std::begin(r.wheels), std::end(r.wheels),
+                    [](const simulation::WheelResult& w) { return !w.wear_grid_y_m.empty(); })) {
+      WriteWearDepthCsv(r, std::filesystem::path(out_dir) / "wear_depth.csv");
+    }
   }
   const std::filesystem::path out(out_dir);
   WriteHistoryCsv(r.history, out / "history.csv");

@@ -613,6 +613,68 @@ wheelwear::v1::Result ToResult(const simulation::CaseResult& r, bool wear) {
   return out;
 }
 
+std::vector<wheelwear::v1::WearDepth> ToWearDepth(const simulation::CaseResult& r,
+                                                  size_t max_values) {
+  std::vector<wheelwear::v1::WearDepth> out;
+  const size_t per_element = 1 + wear::kWearLawCount;
+  const size_t elements = std::max<size_t>(1, max_values / per_element);
+  for (int w = 0; w < 4; ++w) {
+    const simulation::WheelResult& x = r.wheels[w];
+    for (size_t first = 0; first < x.wear_grid_y_m.size(); first += elements) {
+      const size_t end = std::min(x.wear_grid_y_m.size(), first + elements);
+      wheelwear::v1::WearDepth& d = out.emplace_back();
+      d.set_wheel(static_cast<wheelwear::v1::Wheel>(w + 1));
+      d.set_first_element(static_cast<std::uint32_t>(first));
+      d.mutable_y_m()->Add(x.wear_grid_y_m.begin() + static_cast<std::ptrdiff_t>(first),
+                           x.wear_grid_y_m.begin() + static_cast<std::ptrdiff_t>(end));
+      for (int k = 0; k < wear::kWearLawCount; ++k) {
+        const std::vector<double>& depth = x.laws[k].depth_mm_per_10000km;
+        auto* l = d.add_laws();
+        l->set_law(static_cast<wheelwear::v1::WearLaw>(k + 1));
+        // A law without depths (none accumulated) reads as zero along the grid.
+        for (size_t i = first; i < end; ++i) {
+          l->add_depth_mm_per_10000km(i < depth.size() ? depth[i] : 0.0);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+std::optional<std::string> AddWearDepth(const wheelwear::v1::WearDepth& d,
+                                        simulation::CaseResult* r) {
+  if (d.wheel() < wheelwear::v1::WHEEL_LF || d.wheel() > wheelwear::v1::WHEEL_RR) {
+    return "wheel: must be LF, RF, LR or RR (got " + std::to_string(d.wheel()) + ")";
+  }
+  simulation::WheelResult& x = r->wheels[d.wheel() - 1];
+  if (d.first_element() != x.wear_grid_y_m.size()) {
+    return "first_element: " + std::to_string(d.first_element()) + " does not follow the " +
+           std::to_string(x.wear_grid_y_m.size()) + " elements before it";
+  }
+  if (d.laws_size() != wear::kWearLawCount) {
+    return "laws: " + std::to_string(d.laws_size()) + " given, " +
+           std::to_string(wear::kWearLawCount) + " expected";
+  }
+  for (int k = 0; k < wear::kWearLawCount; ++k) {
+    const auto& l = d.laws(k);
+    if (l.law() != static_cast<wheelwear::v1::WearLaw>(k + 1)) {
+      return "laws[" + std::to_string(k) + "].law: out of order";
+    }
+    if (l.depth_mm_per_10000km_size() != d.y_m_size()) {
+      return "laws[" + std::to_string(k) +
+             "].depth_mm_per_10000km: " + std::to_string(l.depth_mm_per_10000km_size()) +
+             " values for " + std::to_string(d.y_m_size()) + " elements";
+    }
+  }
+  x.wear_grid_y_m.insert(x.wear_grid_y_m.end(), d.y_m().begin(), d.y_m().end());
+  for (int k = 0; k < wear::kWearLawCount; ++k) {
+    const auto& depth = d.laws(k).depth_mm_per_10000km();
+    x.laws[k].depth_mm_per_10000km.insert(x.laws[k].depth_mm_per_10000km.end(), depth.begin(),
+                                          depth.end());
+  }
+  return std::nullopt;
+}
+
 wheelwear::v1::LifeResult ToLifeResult(const simulation::LifeResult& r) {
   wheelwear::v1::LifeResult out;
   out.set_samples(static_cast<std::uint32_t>(r.samples.size()));

@@ -81,6 +81,16 @@ wheelwear::v1::Profile ProfileToProto(const profile::Profile& p);
 // summary.json). Wheels are listed only for wear runs.
 wheelwear::v1::Result ToResult(const simulation::CaseResult& r, bool wear);
 
+// A wear run's depth along each wheel's profile by every law as the API's WearDepth messages,
+// wheel by wheel and in element order, each holding at most `max_values` values (at least one
+// element's).
+std::vector<wheelwear::v1::WearDepth> ToWearDepth(const simulation::CaseResult& r,
+                                                  size_t max_values);
+// And back: appends one message's elements to its wheel's grid and law depths in `r`. Messages
+// must come in order; empty on success, else what is wrong with the message.
+std::optional<std::string> AddWearDepth(const wheelwear::v1::WearDepth& d,
+                                        simulation::CaseResult* r);
+
 // A life case's result: the nominal sample's steps, and each wheel's km to its first limit; and
 // the whole Result of a life job (its status, reason and life).
 wheelwear::v1::LifeResult ToLifeResult(const simulation::LifeResult& r);

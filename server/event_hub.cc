@@ -14,10 +14,15 @@ bool EndsItsJob(const v1::JobEvent& e) { return e.has_state() && IsTerminal(e.st
 EventHub::EventHub(Limits limits) : limits_(limits) {}
 
 EventHub::EventPtr EventHub::Light(const EventPtr& whole) {
-  if (!whole->has_snapshot()) return whole;
+  if (!whole->has_snapshot() && !whole->has_wear_depth()) return whole;
   auto light = std::make_shared<v1::JobEvent>(*whole);
-  light->mutable_snapshot()->clear_y_m();
-  light->mutable_snapshot()->clear_z_m();
+  if (light->has_snapshot()) {
+    light->mutable_snapshot()->clear_y_m();
+    light->mutable_snapshot()->clear_z_m();
+  } else {
+    light->mutable_wear_depth()->clear_y_m();
+    light->mutable_wear_depth()->clear_laws();
+  }
   return light;
 }
 

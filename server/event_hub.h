@@ -74,7 +74,8 @@ class EventHub {
   // Memory held, for status and tests.
   size_t jobs_held() TSA_EXCLUDES(mu_);
 
-  // A snapshot event without its points (the event itself when it is no snapshot).
+  // A snapshot event without its points, a wear-depth event without its values (the event itself
+  // when it is neither).
   static EventPtr Light(const EventPtr& whole);
 
  private:

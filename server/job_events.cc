@@ -66,7 +66,9 @@ std::uint64_t JobManager::StoredRunEvents(const std::string& id) {
       break;
     }
     for (const auto& e : page) {
-      if (!e.has_progress() && !e.has_snapshot() && !e.has_history()) continue;
+      if (e.run_index() == 0 && !e.has_progress() && !e.has_snapshot() && !e.has_history()) {
+        continue;
+      }
       last = std::max(last, e.run_index());
       unnumbered += e.run_index() == 0 ? 1u : 0u;
     }

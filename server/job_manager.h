@@ -91,6 +91,9 @@ class JobManager final : private JobHost, private LockedJobs {
   // The decimated time history of a run, in the chunks it came in (FAILED_PRECONDITION before
   // the run has ended).
   grpc::Status TimeHistory(const std::string& job_id, std::vector<v1::HistoryChunk>* chunks);
+  // A wear run's depth along each wheel's profile, in the stretches it came in
+  // (FAILED_PRECONDITION before the run has ended, and for a run without wear).
+  grpc::Status WearDepth(const std::string& job_id, std::vector<v1::WearDepth>* depths);
   // Events after `after_seq`, waiting up to `wait` for some; `ended` when the job has ended and
   // every event of it has been returned. `light`: snapshots without their points.
   // The events are shared, not copied: a watcher holds the lock only to take pointers.
@@ -156,6 +159,11 @@ class JobManager final : private JobHost, private LockedJobs {
   void StorageFull(const std::string& message) override { NoteStorageFull(message); }
   void StorageWritable() override;
 
+  // An ended run's stored events of one type (history, wear_depth); FAILED_PRECONDITION naming
+  // `what` and `when` if it has none.
+  grpc::Status RunEventsOfType(const std::string& job_id, const std::string& type,
+                               const std::string& what, const std::string& when,
+                               std::vector<v1::JobEvent>* events);
   // Writes a batch of local runs' events in one transaction (the writer's commit).
   void Write(std::vector<storage::EventWriter::Item>* batch);
   // Appends one event of a job (its seq assigned here) and wakes the watchers.

@@ -94,22 +94,47 @@ grpc::Status JobManager::History(const v1::GetWearHistoryRequest& request,
   return grpc::Status::OK;
 }
 
-grpc::Status JobManager::TimeHistory(const std::string& job_id,
-                                     std::vector<v1::HistoryChunk>* chunks) {
+grpc::Status JobManager::RunEventsOfType(const std::string& job_id, const std::string& type,
+                                         const std::string& what, const std::string& when,
+                                         std::vector<v1::JobEvent>* events) {
   const Reading reading(this);
   storage::Database* const db = reading.db();
   v1::Job job;
   if (storage::Status s = storage::JobStore(db).Get(job_id, &job); !s.ok()) return StorageToGrpc(s);
-  std::vector<v1::JobEvent> events;
-  if (storage::Status s = storage::EventLog(db).ReadOfType(job_id, "history", &events); !s.ok()) {
+  if (storage::Status s = storage::EventLog(db).ReadOfType(job_id, type, events); !s.ok()) {
     return StorageToGrpc(s);
   }
-  if (events.empty()) {
-    return {grpc::StatusCode::FAILED_PRECONDITION,
-            "job " + job_id + " has no time history (it is " + v1::JobStateName(job.state()) +
-                "; the history comes at the end of the run)"};
+  if (events->empty()) {
+    return {grpc::StatusCode::FAILED_PRECONDITION, "job " + job_id + " has no " + what +
+                                                       " (it is " + v1::JobStateName(job.state()) +
+                                                       "; " + when + ")"};
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status JobManager::TimeHistory(const std::string& job_id,
+                                     std::vector<v1::HistoryChunk>* chunks) {
+  std::vector<v1::JobEvent> events;
+  if (grpc::Status s = RunEventsOfType(job_id, "history", "time history",
+                                       "the history comes at the end of the run", &events);
+      !s.ok()) {
+    return s;
   }
   for (auto& e : events) chunks->push_back(std::move(*e.mutable_history()));
+  return grpc::Status::OK;
+}
+
+grpc::Status JobManager::WearDepth(const std::string& job_id, std::vector<v1::WearDepth>* depths) {
+  std::vector<v1::JobEvent> events;
+  if (grpc::Status s = RunEventsOfType(
+          job_id, "wear_depth", "wear depth",
+          "a wear run's comes at its end; dynamics-only runs, life jobs and runs stored by an "
+          "older daemon have none",
+          &events);
+      !s.ok()) {
+    return s;
+  }
+  for (auto& e : events) depths->push_back(std::move(*e.mutable_wear_depth()));
   return grpc::Status::OK;
 }
 

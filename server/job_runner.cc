@@ -167,6 +167,15 @@ void SendHistory(const simulation::CaseResult& r, const std::function<bool(v1::J
   }
 }
 
+// A wear run's depth along each wheel's profile, in stretches as small as the history's chunks.
+void SendWearDepth(const simulation::CaseResult& r, const std::function<bool(v1::JobEvent)>& sink) {
+  for (v1::WearDepth& d : jobspec::ToWearDepth(r, kHistoryChunkValues)) {
+    v1::JobEvent e;
+    *e.mutable_wear_depth() = std::move(d);
+    sink(std::move(e));  // sent whole, as the history
+  }
+}
+
 // The result (unless cancelled) and the final state change, from the result's status and reason.
 void EndEvents(v1::Result result, JobRunOutcome* out) {
   v1::JobEvent e;
@@ -297,7 +306,10 @@ JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& run_sink,
 
   JobRunOutcome out;
   out.cancelled = stopped_by_sink || r.reason == "cancelled";
-  if (!out.cancelled) SendHistory(r, sink);
+  if (!out.cancelled) {
+    SendHistory(r, sink);
+    if (!c.dynamics_only) SendWearDepth(r, sink);
+  }
   EndEvents(jobspec::ToResult(r, !c.dynamics_only), &out);
   return out;
 }

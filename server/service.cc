@@ -191,6 +191,19 @@ grpc::Status WheelwearService::GetTimeHistory(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
+grpc::Status WheelwearService::GetWearDepth(grpc::ServerContext* context,
+                                            const v1::GetWearDepthRequest* request,
+                                            grpc::ServerWriter<v1::WearDepth>* writer) {
+  if (grpc::Status a = Authorize(*context); !a.ok()) return a;
+  if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
+  std::vector<v1::WearDepth> depths;
+  if (grpc::Status s = jobs_->WearDepth(request->job_id(), &depths); !s.ok()) return s;
+  for (const auto& d : depths) {
+    if (!writer->Write(d)) return {grpc::StatusCode::CANCELLED, "the reader went away"};
+  }
+  return grpc::Status::OK;
+}
+
 grpc::Status WheelwearService::DeleteJob(grpc::ServerContext* context,
                                          const v1::DeleteJobRequest* request,
                                          v1::DeleteJobResponse* /*response*/) {

@@ -62,6 +62,8 @@ class WheelwearService final : public wheelwear::v1::Wheelwear::WithCallbackMeth
   grpc::Status GetTimeHistory(grpc::ServerContext* context,
                               const v1::GetTimeHistoryRequest* request,
                               grpc::ServerWriter<v1::HistoryChunk>* writer) override;
+  grpc::Status GetWearDepth(grpc::ServerContext* context, const v1::GetWearDepthRequest* request,
+                            grpc::ServerWriter<v1::WearDepth>* writer) override;
   grpc::Status DeleteJob(grpc::ServerContext* context, const v1::DeleteJobRequest* request,
                          v1::DeleteJobResponse* response) override;
   grpc::Status UploadProfile(grpc::ServerContext* context, const v1::UploadProfileRequest* request,

@@ -27,6 +27,8 @@ const char* EventType(const JobEvent& e) {
       return "state";
     case JobEvent::kResult:
       return "result";
+    case JobEvent::kWearDepth:
+      return "wear_depth";
     default:
       return "other";
   }

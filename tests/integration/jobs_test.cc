@@ -4,6 +4,7 @@
 #include <atomic>
 #include <fstream>
 #include <future>
+#include <map>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -403,13 +404,39 @@ TEST_F(JobsTest, FetchWritesTheFilesOfALocalRun) {
   for (const auto& f : std::filesystem::recursive_directory_iterator(out.path() / "run")) {
     if (!f.is_regular_file()) continue;
     const auto rel = std::filesystem::relative(f.path(), out.path() / "run");
-    // Each law's depth along the profile is a local run's only: the Result carries the laws'
-    // totals, and its profile-long arrays would not fit a small message limit.
-    if (rel == "wear_depth.csv") continue;
     EXPECT_EQ(Slurp(out.path() / "fetched" / rel), Slurp(f.path())) << rel;
     ++files;
   }
-  EXPECT_GT(files, 10u);  // summary, history, three plots and the profiles of four wheels
+  // summary, history, three plots, wear_depth.csv and the profiles of four wheels
+  EXPECT_GT(files, 10u);
+  EXPECT_TRUE(std::filesystem::exists(out.path() / "fetched" / "wear_depth.csv"));
+  // The depths came as wear-depth events (the watch saw them) in stretches within the smallest
+  // message limit, one wheel after another, each stretch following the one before.
+  EXPECT_THAT(submit.out, HasSubstr("\"type\":\"wear_depth\""));
+  {
+    grpc::ClientContext context;
+    v1::GetWearDepthRequest request;
+    request.set_job_id(job_id);
+    auto reader = stub_->GetWearDepth(&context, request);
+    v1::WearDepth d;
+    std::map<int, std::uint32_t> elements;
+    int last_wheel = 0;
+    while (reader->Read(&d)) {
+      EXPECT_GE(d.wheel(), last_wheel);
+      last_wheel = d.wheel();
+      EXPECT_EQ(d.first_element(), elements[d.wheel()]);
+      elements[d.wheel()] += static_cast<std::uint32_t>(d.y_m_size());
+      // 4096 values (32 KiB) and their tags: half the smallest --max-message-bytes.
+      EXPECT_LE(d.ByteSizeLong(), 65536u / 2 + 64);
+    }
+    ASSERT_TRUE(reader->Finish().ok());
+    const std::string depth_csv = Slurp(out.path() / "run" / "wear_depth.csv");
+    std::uint32_t rows = 0;
+    for (const auto& [wheel, n] : elements) rows += n;
+    EXPECT_EQ(elements.size(), 4u);
+    EXPECT_EQ(rows + 1,
+              static_cast<std::uint32_t>(std::count(depth_csv.begin(), depth_csv.end(), '\n')));
+  }
 
   grpc::ClientContext context;
   v1::GetTimeHistoryRequest request;
@@ -731,6 +758,16 @@ TEST_F(JobsTest, ManySubmittersAndWatchersAtOnce) {
     ASSERT_TRUE(events.back().has_state());
     EXPECT_EQ(events.back().state().state(), v1::JOB_STATE_SUCCEEDED);
   }
+  // A dynamics-only run has no wear depth: refused, saying why.
+  grpc::ClientContext context;
+  v1::GetWearDepthRequest request;
+  request.set_job_id(ids[0]);
+  auto reader = stub_->GetWearDepth(&context, request);
+  v1::WearDepth d;
+  EXPECT_FALSE(reader->Read(&d));
+  const grpc::Status s = reader->Finish();
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_THAT(s.error_message(), HasSubstr("has no wear depth (it is SUCCEEDED; "));
 }
 
 // Profiles uploaded to the daemon are validated, listed, used by name in a job, and cannot be

@@ -118,6 +118,26 @@ TEST(EventHub, LightCopiesLeaveOutThePointsAndAreMadeOnce) {
   EXPECT_EQ(first[1].get(), whole[1].get());   // not a snapshot: the event itself
 }
 
+TEST(EventHub, LightCopiesOfWearDepthsKeepOnlyTheirWheelAndFirstElement) {
+  EventHub hub;
+  v1::JobEvent e;
+  e.set_seq(1);
+  e.mutable_wear_depth()->set_wheel(v1::WHEEL_RR);
+  e.mutable_wear_depth()->set_first_element(40);
+  e.mutable_wear_depth()->add_y_m(0.01);
+  e.mutable_wear_depth()->add_laws()->add_depth_mm_per_10000km(0.5);
+  hub.Add("j", e);
+  std::vector<EventHub::EventPtr> light, whole;
+  ASSERT_TRUE(hub.Recent("j", 0, true, 100, &light));
+  ASSERT_TRUE(hub.Recent("j", 0, false, 100, &whole));
+  ASSERT_EQ(light.size(), 1u);
+  EXPECT_EQ(light[0]->wear_depth().wheel(), v1::WHEEL_RR);
+  EXPECT_EQ(light[0]->wear_depth().first_element(), 40u);
+  EXPECT_EQ(light[0]->wear_depth().y_m_size(), 0);
+  EXPECT_EQ(light[0]->wear_depth().laws_size(), 0);
+  EXPECT_EQ(whole[0]->wear_depth().laws_size(), 1);
+}
+
 TEST(EventHub, WaitersWakeAtAPublicationTheDeadlineOrClose) {
   EventHub hub;
   hub.Add("j", Progress(1));

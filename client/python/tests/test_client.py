@@ -161,6 +161,27 @@ class ClientTest(DaemonTestCase):
         n_profiles = sum(w["profile_changes"] + 1 for w in result["wheels"].values())
         self.assertEqual(len(list((out / "profiles").glob("*.csv"))), n_profiles)
 
+        # Each law's depth along each wheel's profile; its largest is the result's.
+        depth = job.wear_depth()
+        self.assertEqual(sorted(depth), sorted(result["wheels"]))
+        for wheel, columns in depth.items():
+            self.assertEqual(sorted(columns), ["archard", "usfd", "work", "y_m"])
+            self.assertTrue(all(len(v) == len(columns["y_m"]) for v in columns.values()))
+            self.assertTrue(np.all(np.diff(columns["y_m"]) > 0))
+            for law, stats in result["wheels"][wheel]["laws"].items():
+                self.assertAlmostEqual(columns[law].max(), stats["max_depth_mm_per_10000km"], places=12)
+        with open(out / "wear_depth.csv") as f:
+            rows = list(csv.reader(f))
+        self.assertEqual(rows[0], ["wheel", "y_m", "work_mm_per_10000km", "archard_mm_per_10000km",
+                                   "usfd_mm_per_10000km"])
+        self.assertEqual(len(rows) - 1, sum(len(c["y_m"]) for c in depth.values()))
+        # A dynamics-only run has none.
+        dynamics = self.client.submit(quickstart(simulated_time_s=0.2, dynamics_only=True))
+        dynamics.wait(timeout_s=300)
+        with self.assertRaises(wheelwear.WheelwearError) as refused:
+            dynamics.wear_depth()
+        self.assertEqual(refused.exception.code.name, "FAILED_PRECONDITION")
+
     def test_a_sweep_makes_one_job_per_value(self):
         sweep = self.client.sweep(
             base=quickstart(simulated_time_s=0.5, dynamics_only=True),

@@ -241,7 +241,8 @@ def result_dict(r) -> Dict[str, Any]:
 
 @dataclasses.dataclass(frozen=True)
 class Event:
-    """One event of a job: `kind` is "progress", "snapshot", "history", "state" or "result";
+    """One event of a job: `kind` is "progress", "snapshot", "history", "wear_depth", "state" or
+    "result";
     `payload` the message of that kind (job_pb2.Progress, ...); `raw` the whole JobEvent."""
 
     seq: int
@@ -447,10 +448,34 @@ class Job:
         table = np.array(values, dtype=float).reshape(-1, len(columns))
         return {name: table[:, i].copy() for i, name in enumerate(columns)}
 
+    def wear_depth(self) -> Dict[str, Dict[str, np.ndarray]]:
+        """A wear run's depth along each wheel's profile: wheel ("LF", ...) -> "y_m" (the profile
+        elements) and each law's depth in mm per 10^4 km run ("work", "archard", "usfd"), numpy
+        arrays of one length. Raises WheelwearError (FAILED_PRECONDITION) for a run without one
+        (dynamics only, a life job, or stored by an older daemon)."""
+        parts: Dict[str, Dict[str, List[float]]] = {}
+        request = job_pb2.GetWearDepthRequest(job_id=self.id)
+        for d in self._client._stream("GetWearDepth", request):
+            wheel = _wheel_name(d.wheel)
+            columns = parts.setdefault(wheel, {"y_m": []})
+            if d.first_element != len(columns["y_m"]):
+                raise ValueError(f"{wheel}: first_element {d.first_element} does not follow "
+                                 f"the {len(columns['y_m'])} elements before it")
+            columns["y_m"].extend(d.y_m)
+            for law in d.laws:
+                name = job_pb2.WearLaw.Name(law.law).removeprefix("WEAR_LAW_").lower()
+                columns.setdefault(name, []).extend(law.depth_mm_per_10000km)
+        return {
+            wheel: {name: np.array(v, dtype=float) for name, v in columns.items()}
+            for wheel, columns in parts.items()
+        }
+
     def fetch(self, folder: Union[str, "os.PathLike[str]"]) -> pathlib.Path:
         """Writes the ended job's data to `folder`: result.json (as result()), history.csv (the
         time history) and, for wear runs, profiles/LF_0000.csv ... (y_m,z_m of every stored
-        profile). The CLI's `wheelwear fetch` also draws the plots."""
+        profile) and wear_depth.csv (wheel, y_m and each law's depth, as `wheelwear run` writes
+        it; left out for a run stored by an older daemon). The CLI's `wheelwear fetch` also
+        draws the plots."""
         out = pathlib.Path(folder)
         out.mkdir(parents=True, exist_ok=True)
         result = self.result()
@@ -468,6 +493,20 @@ class Job:
                         writer = csv.writer(f)
                         writer.writerow(["y_m", "z_m"])
                         writer.writerows(zip(s.y_m.tolist(), s.z_m.tolist()))
+            try:
+                depth = self.wear_depth()
+            except WheelwearError as e:
+                if e.code != grpc.StatusCode.FAILED_PRECONDITION:
+                    raise
+                depth = {}
+            if depth:
+                with open(out / "wear_depth.csv", "w", newline="") as f:
+                    writer = csv.writer(f)
+                    laws = [k for k in next(iter(depth.values())) if k != "y_m"]
+                    writer.writerow(["wheel", "y_m"] + [f"{k}_mm_per_10000km" for k in laws])
+                    for wheel, columns in depth.items():
+                        for row in zip(*(columns[k].tolist() for k in ["y_m"] + laws)):
+                            writer.writerow([wheel, *row])
         return out
 
 
