@@ -64,12 +64,19 @@ double SeenFrom(double l, double c) {
 // part integrates to 2 l h ln(4 l / h), and Gauss-Legendre takes the smooth rest.
 double SeenFromNear(double l, double h) {
   if (!(h > 0) || !(l > 0)) return 0;
+  // ln(4 l / c) at the Gauss points c = h (1 + x_k) / 2 is ln(4 l / h) + ln(2 / (1 + x_k)).
+  static const std::array<double, 4> kLogTwoOver = [] {
+    std::array<double, 4> v{};
+    for (size_t k = 0; k < v.size(); ++k) v[k] = std::log(2.0 / (1.0 + kGaussX[k]));
+    return v;
+  }();
+  const double log_4l_h = std::log(4.0 * l / h);
   double rest = 0;
   for (size_t k = 0; k < kGaussX.size(); ++k) {
     const double c = 0.5 * h * (1.0 + kGaussX[k]);
-    rest += kGaussW[k] * (SeenFrom(l, c) - 2.0 * l * (std::log(4.0 * l / c) - 1.0));
+    rest += kGaussW[k] * (SeenFrom(l, c) - 2.0 * l * (log_4l_h + kLogTwoOver[k] - 1.0));
   }
-  return 2.0 * l * h * std::log(4.0 * l / h) + 0.5 * h * rest;
+  return 2.0 * l * h * log_4l_h + 0.5 * h * rest;
 }
 
 // Int_{c1}^{c2} SeenFrom(l, |c|) dc, c1 < c2: a strip's share of the displacement at s0.
@@ -210,13 +217,29 @@ KikPiotrowskiResult SolveKikPiotrowski(const Separation& sep, double normal_forc
       pb.f0 = std::min(f[i0], f[i0] + b * ds + c2 * ds * ds);
     }
   }
+  // The data's reach: the patch spreads from s0 over every sample whose separation is below the
+  // virtual penetration, so it stays inside the samples while eps delta is at most the largest
+  // separation on each side of s0 (Shape's test). The load there is the most the data can
+  // carry; a larger one is refused at once, with that load.
+  double reach = 0;
+  {
+    double left = 0, right = 0;
+    for (size_t i = 0; i < i0; ++i) left = std::max(left, f[i] - pb.f0);
+    for (size_t i = i0 + 1; i < s.size(); ++i) right = std::max(right, f[i] - pb.f0);
+    reach = std::min(left, right) / pb.eps * (1.0 - 1e-12);  // eps reach rounded below it
+  }
+  double reach_load = 0;
+  if (!(reach > 0) || !Shape(pb, reach, &result, &reach_load) || !(reach_load >= normal_force_n)) {
+    result.condition = NonHertzCondition::kBeyondData;
+    result.max_normal_force_n = reach > 0 ? reach_load : 0.0;
+    return result;
+  }
   // N grows with delta about as delta^(3/2): Newton on ln N against ln delta, the slope taken
   // from the last two trials, kept inside the bracket found so far. The first trial is the
   // method's circle of the gap's mean curvature near s0 (its closed form,
   // N = 2/3 E/(1 - nu^2) sqrt(2 eps R) delta^(3/2), R = 1/(2 sqrt(A B))); 0.1 mm if the gap is
   // not convex there.
-  double lo = 0, hi = std::numeric_limits<double>::infinity();
-  bool hi_is_data_end = false;  // hi: an approach whose patch would leave the data
+  double lo = 0, hi = reach;
   double delta = 1e-4;
   {
     const double h = 1e-3;
@@ -236,41 +259,22 @@ KikPiotrowskiResult SolveKikPiotrowski(const Separation& sep, double normal_forc
           2.0));
     }
   }
+  delta = std::min(delta, reach);
   double prev_delta = 0, prev_ln_load = 0;
   double slope = 1.5;
   for (int it = 1; it <= 100; ++it) {
     double load = 0;
     result.iterations = it;
-    if (!Shape(pb, delta, &result, &load)) {
-      hi = delta;
-      hi_is_data_end = true;
-      delta = lo > 0 ? std::sqrt(lo * hi) : 0.5 * delta;
-      prev_delta = 0;
-      if (hi - lo <= 1e-9 * hi) {
-        result.condition = NonHertzCondition::kBeyondData;
-        return result;
-      }
-      continue;
-    }
+    Shape(pb, delta, &result, &load);  // within the reach: it cannot leave the data
     // The quadrature switches form where a strip comes within two widths of s0, which makes N
     // jump by about 1e-5 of itself there at 10 strips: a bracket that has closed on such a jump
     // ends the search too, and the pressure is scaled to the load below.
-    if (std::abs(load / normal_force_n - 1.0) <= 1e-8 ||
-        (lo > 0 && !hi_is_data_end && hi - lo <= 1e-13 * hi)) {
+    if (std::abs(load / normal_force_n - 1.0) <= 1e-8 || hi - lo <= 1e-13 * hi) {
       for (double& peak : result.patch.peak_pressure_pa) peak *= normal_force_n / load;
       result.condition = NonHertzCondition::kOk;
       break;
     }
-    if (load < normal_force_n) {
-      lo = delta;
-    } else {
-      hi = delta;
-      hi_is_data_end = false;
-    }
-    if (hi_is_data_end && hi - lo <= 1e-9 * hi) {  // the load needs a patch beyond the data
-      result.condition = NonHertzCondition::kBeyondData;
-      return result;
-    }
+    (load < normal_force_n ? lo : hi) = delta;
     const double ln_load = std::log(load);
     if (prev_delta > 0 && ln_load != prev_ln_load) {
       slope = std::clamp((ln_load - prev_ln_load) / std::log(delta / prev_delta), 0.3, 5.0);
@@ -278,11 +282,11 @@ KikPiotrowskiResult SolveKikPiotrowski(const Separation& sep, double normal_forc
     prev_delta = delta;
     prev_ln_load = ln_load;
     double next = delta * std::exp((std::log(normal_force_n) - ln_load) / slope);
-    if (!(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : 2.0 * delta;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     delta = next;
   }
   if (!result.ok()) {
-    result.condition = NonHertzCondition::kBeyondData;  // no load within the data's reach
+    result.condition = NonHertzCondition::kBeyondData;  // not converged in 100 trials
     return result;
   }
   StripPatch& patch = result.patch;

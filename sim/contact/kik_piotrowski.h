@@ -61,6 +61,9 @@ struct KikPiotrowskiResult {
   double max_pressure_pa = 0;
   double normal_force_n = 0;  // the load, as the pressure adds up to it
   int iterations = 0;         // of the approach's solution
+  // With kBeyondData: the largest load whose patch stays inside the separation's samples (0 when
+  // none does).
+  double max_normal_force_n = 0;
   bool ok() const { return condition == NonHertzCondition::kOk; }
 };
 

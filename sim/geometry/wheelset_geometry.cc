@@ -448,6 +448,11 @@ GeometryLookup WheelsetGeometry::LookupWithPatches(const GeometryRow& row,
         r = contact::SolveKikPiotrowski(sep, load, options_.non_hertz_youngs_modulus_pa,
                                         options_.non_hertz_poisson_ratio, kp);
         if (r.condition != contact::NonHertzCondition::kBeyondData) break;
+        // Straight to the first halving the samples can carry.
+        while (halving < 10 && 0.5 * load > r.max_normal_force_n) {
+          ++halving;
+          load *= 0.5;
+        }
       }
       if (!r.ok()) continue;  // Hertz's, flagged by its user
       // The contact frame's lateral axis is the track's y, the separation's s outwards.
@@ -533,10 +538,10 @@ contact::Separation WheelsetGeometry::CalcSeparation(const GeometryRow& row, boo
     if (k == 0 || k >= rail_s.size()) continue;
     const double t = (s - rail_s[k - 1]) / (rail_s[k] - rail_s[k - 1]);
     const double radius = side.nominal_radius - (wz[i] - side.wheel_z_taping);
-    const double delta = std::atan(side.wheel.Slope(y));
+    const double slope = side.wheel.Slope(y);  // tan(delta)
     out.s_m.push_back(s);
     out.separation_m.push_back(normal(p[0], p[1]) - Lerp(rail_n[k - 1], rail_n[k], t));
-    out.rolling_curvature_per_m.push_back(std::cos(delta) / (2.0 * radius));
+    out.rolling_curvature_per_m.push_back(1.0 / (std::sqrt(1.0 + slope * slope) * 2.0 * radius));
   }
   return out;
 }

@@ -171,7 +171,18 @@ TEST(KikPiotrowski, RefusesBadInputAndDataTooNarrow) {
   EXPECT_EQ(Solve(Separation{}, 20).condition, NonHertzCondition::kInvalidInput);
   // Samples over +/-1 mm cannot hold a 6 mm patch.
   const Separation narrow = Sampled([](double s) { return kA * s * s; }, 1e-3);
-  EXPECT_EQ(Solve(narrow, 20).condition, NonHertzCondition::kBeyondData);
+  const KikPiotrowskiResult refused = Solve(narrow, 20);
+  EXPECT_EQ(refused.condition, NonHertzCondition::kBeyondData);
+  // With the most the samples carry: just below it the patch fills them, just above it is
+  // refused.
+  const double most = refused.max_normal_force_n;
+  ASSERT_GT(most, 0);
+  ASSERT_LT(most, kN);
+  const KikPiotrowskiResult below = SolveKikPiotrowski(narrow, 0.999 * most, kE, kNu, {});
+  ASSERT_TRUE(below.ok());
+  EXPECT_GT(below.s_max_m - below.s_min_m, 0.99 * (narrow.s_m.back() - narrow.s_m.front()));
+  EXPECT_EQ(SolveKikPiotrowski(narrow, 1.001 * most, kE, kNu, {}).condition,
+            NonHertzCondition::kBeyondData);
 }
 
 // The Hertz ellipse given strip by strip is FASTSIM's elliptic-bound case, to rounding.
