@@ -95,6 +95,24 @@ nlohmann::json SummaryJson(const wheelwear::v1::Result& r, const simulation::Cas
   for (int w = 0; w < 4; ++w) {
     k["wheel_radii_m"][vehicle::WheelName(w)] = simulation::NominalRadiusM(c, w);
   }
+  // A life's operating cases, their shares as fractions of the mileage.
+  if (c.life && !c.life->operating_cases.empty()) {
+    double sum = 0;
+    for (const auto& o : c.life->operating_cases) sum += o.share;
+    nlohmann::json cases = nlohmann::json::array();
+    for (size_t i = 0; i < c.life->operating_cases.size(); ++i) {
+      const simulation::OperatingCase& o = c.life->operating_cases[i];
+      const auto& given = spec.life().operating_cases(static_cast<int>(i));
+      const auto load = given.has_load() ? given.load() : spec.load();
+      cases.push_back({{"name", o.name},
+                       {"share", o.share / sum},
+                       {"load", load == wheelwear::v1::VEHICLE_LOAD_FULL ? "full" : "empty"},
+                       {"speed_m_per_s", o.c->vehicle.speed_m_per_s},
+                       {"friction_coefficient", o.c->vehicle.friction_coefficient},
+                       {"time_step_s", o.c->dynamics.time_step_s}});
+    }
+    k["operating_cases"] = cases;
+  }
   if (r.segments_size() > 0) {
     nlohmann::json segments = nlohmann::json::array();
     auto wheels = [](const wheelwear::v1::WheelValues& v) {

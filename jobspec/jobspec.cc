@@ -258,7 +258,8 @@ std::optional<std::string> InlineCaseFiles(const std::string& case_dir,
 namespace {
 
 // The life section over the case it belongs to (its wheel family's limits by default).
-std::optional<std::string> ToLife(const wheelwear::v1::JobSpec& spec, simulation::Case* c) {
+std::optional<std::string> ToLife(const wheelwear::v1::JobSpec& spec, const ProfileLookup& lookup,
+                                  simulation::Case* c) {
   const wheelwear::v1::LifeSpec& l = spec.life();
   if (c->dynamics_only) return FieldError("life", "needs wear (dynamics_only is set)", 1);
   if (c->wear.driving == wear::WearLawKind::kWork && c->wear.scale_factor > 0) {
@@ -284,6 +285,21 @@ std::optional<std::string> ToLife(const wheelwear::v1::JobSpec& spec, simulation
   if (g.has_sd_min_m()) s.limits.sd_min_m = g.sd_min_m();
   if (g.has_qr_min_m()) s.limits.qr_min_m = g.qr_min_m();
   if (g.has_hollow_max_m()) s.limits.hollow_max_m = g.hollow_max_m();
+  // Each operating case is the life's case with its changes, converted as any case (its
+  // defaults, the time step by its load, its route's speeds), its errors named under its place.
+  for (int i = 0; i < l.operating_cases_size(); ++i) {
+    const wheelwear::v1::OperatingCase& o = l.operating_cases(i);
+    const std::string where = "life.operating_cases[" + std::to_string(i) + "]";
+    wheelwear::v1::JobSpec variant = spec;
+    variant.clear_life();
+    if (o.has_load()) variant.set_load(o.load());
+    if (o.has_speed_m_per_s()) variant.set_speed_m_per_s(o.speed_m_per_s());
+    if (o.has_friction_coefficient()) variant.set_friction_coefficient(o.friction_coefficient());
+    auto oc = std::make_shared<simulation::Case>();
+    if (auto e = ToCase(variant, lookup, oc.get())) return where + "." + *e;
+    s.operating_cases.push_back(
+        {o.name().empty() ? std::to_string(i) : o.name(), o.share(), std::move(oc)});
+  }
   if (auto e = simulation::ValidateLife(s)) return e;
   c->life = s;
   return std::nullopt;
@@ -521,7 +537,7 @@ std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const Prof
   }
   c.wear.archard.hardness_pa = hardness;
   if (spec.has_life()) {
-    if (auto e = ToLife(spec, &c)) return e;
+    if (auto e = ToLife(spec, lookup, &c)) return e;
   }
   *out = std::move(c);
   return std::nullopt;

@@ -92,16 +92,73 @@ void AddCorrection(const CaseResult& a, const CaseResult& b, int w, size_t law, 
   }
 }
 
+// The runs of several operating cases on the same profiles as one run: each wheel's depth and
+// volume along its profile the share-weighted mean of theirs per metre, over the shares' mean
+// distance; its rates per km and its patch width the shares' mean. `share` sums to 1.
+CaseResult MeanOfRuns(const std::vector<CaseResult>& runs, const std::vector<double>& share) {
+  CaseResult out = runs[0];
+  double distance = 0;
+  for (size_t i = 0; i < runs.size(); ++i) distance += share[i] * runs[i].summary.distance_m;
+  // The shares' mean of a quantity per metre of each run, and of one per km or per patch.
+  auto per_metre = [&](auto&& get) {
+    double m = 0;
+    for (size_t i = 0; i < runs.size(); ++i)
+      m += share[i] * get(runs[i]) / runs[i].summary.distance_m;
+    return m * distance;
+  };
+  auto mean = [&](auto&& get) {
+    double m = 0;
+    for (size_t i = 0; i < runs.size(); ++i) m += share[i] * get(runs[i]);
+    return m;
+  };
+  for (int w = 0; w < 4; ++w) {
+    WheelResult& x = out.wheels[w];
+    x.mean_patch_half_width_m =
+        mean([&](const CaseResult& r) { return r.wheels[w].mean_patch_half_width_m; });
+    for (int k = 0; k < wear::kWearLawCount; ++k) {
+      LawWear& l = x.laws[k];
+      auto law = [w, k](const CaseResult& r) -> const LawWear& { return r.wheels[w].laws[k]; };
+      l.volume_m3 = per_metre([&](const CaseResult& r) { return law(r).volume_m3; });
+      l.volume_mm3_per_km = mean([&](const CaseResult& r) { return law(r).volume_mm3_per_km; });
+      for (size_t j = 0; j < l.depth_m.size(); ++j) {
+        l.depth_m[j] = per_metre([&](const CaseResult& r) { return law(r).depth_m.at(j); });
+      }
+      for (size_t j = 0; j < l.element_volume_m3.size(); ++j) {
+        l.element_volume_m3[j] =
+            per_metre([&](const CaseResult& r) { return law(r).element_volume_m3.at(j); });
+      }
+      l.depth_mm_per_10000km.clear();  // a run's report, not read by a life
+      l.max_depth_mm_per_10000km = 0;
+    }
+  }
+  out.summary.distance_m = distance;
+  return out;
+}
+
 class SampleRun {
  public:
   SampleRun(const Case& c, const LifeSettings& s, LifeSample* out)
       : base_(c), s_(s), out_(out), law_(static_cast<size_t>(c.wear.driving)) {
-    ScaleFriction(out->friction_factor, &run_case_);
-    ScaleWear(out->wear_factor, &run_case_.wear);
-    // Profiles held within a run; the mileage is explicit.
-    run_case_.wear.update_threshold_m3 = std::numeric_limits<double>::infinity();
-    run_case_.wear.distance_amplification = 1.0;
-    run_case_.dynamics_only = false;
+    if (s.operating_cases.empty()) {
+      runs_.push_back({"", c});
+      share_.push_back(1.0);
+    } else {
+      double sum = 0;
+      for (const OperatingCase& o : s.operating_cases) sum += o.share;
+      for (const OperatingCase& o : s.operating_cases) {
+        runs_.push_back({o.name, *o.c});
+        share_.push_back(o.share / sum);
+      }
+    }
+    for (auto& [name, run] : runs_) {
+      ScaleFriction(out->friction_factor, &run);
+      ScaleWear(out->wear_factor, &run.wear);
+      // Profiles held within a run; the mileage is explicit.
+      run.wear.update_threshold_m3 = std::numeric_limits<double>::infinity();
+      run.wear.distance_amplification = 1.0;
+      run.dynamics_only = false;
+      run.life.reset();
+    }
   }
 
   // Returns false when cancelled.
@@ -165,11 +222,23 @@ class SampleRun {
   }
 
  private:
+  // Every operating case's run on `profiles`, as one (MeanOfRuns); the first that stops, as it
+  // ended, its reason naming the case.
   CaseResult Dynamics(const profile::Profile profiles[4]) {
-    Case k = run_case_;
-    for (int w = 0; w < 4; ++w) k.start_wheels[w] = profiles[w];
-    ++out_->runs;
-    return RunCase(k);
+    std::vector<CaseResult> results;
+    for (const auto& [name, run] : runs_) {
+      Case k = run;
+      for (int w = 0; w < 4; ++w) k.start_wheels[w] = profiles[w];
+      ++out_->runs;
+      results.push_back(RunCase(k));
+      if (!results.back().completed()) {
+        CaseResult stopped = std::move(results.back());
+        if (runs_.size() > 1) stopped.reason = "operating case " + name + ": " + stopped.reason;
+        return stopped;
+      }
+    }
+    if (results.size() == 1) return std::move(results[0]);
+    return MeanOfRuns(results, share_);
   }
 
   bool Completed(const CaseResult& r) {
@@ -188,7 +257,7 @@ class SampleRun {
   profile::Profile Advance(const profile::Profile& p, const CaseResult& r, int w, double ds,
                            double* volume) const {
     const WheelResult& wr = r.wheels[w];
-    wear::WheelWear ww(NewWheel(base_, w), run_case_.wear, base_.geometry.smoothing);
+    wear::WheelWear ww(NewWheel(base_, w), runs_[0].second.wear, base_.geometry.smoothing);
     wear::WheelWear::State state = ww.state();
     state.profile = p;
     ww.Restore(state);
@@ -198,7 +267,7 @@ class SampleRun {
     ww.AddElementVolumes(v);
     *volume = ww.pending_volume_m3();
     const double wavelength =
-        std::max(run_case_.wear.smoothing_wavelength_m, 4.0 * wr.mean_patch_half_width_m);
+        std::max(runs_[0].second.wear.smoothing_wavelength_m, 4.0 * wr.mean_patch_half_width_m);
     return ww.Update(NominalRadiusM(base_, w), wavelength);
   }
 
@@ -261,7 +330,9 @@ class SampleRun {
   }
 
   const Case& base_;
-  Case run_case_ = base_;
+  // The runs a step takes (the operating cases, or the case alone), with their shares.
+  std::vector<std::pair<std::string, Case>> runs_;
+  std::vector<double> share_;
   const LifeSettings& s_;
   LifeSample* out_;
   size_t law_;
@@ -298,10 +369,23 @@ std::optional<std::string> ValidateLife(const LifeSettings& s) {
   if (s.samples < 1 || s.samples > 1000) {
     return FieldError("life.samples", "must be between 1 and 1000", s.samples);
   }
-  // A bound on the work one life may ask for: as many runs of its case.
-  if (static_cast<double>(s.samples) * s.max_steps > 200000) {
-    return FieldError("life.samples", "times max_steps must be at most 200000 runs",
-                      static_cast<double>(s.samples) * s.max_steps);
+  if (s.operating_cases.size() > 100) {
+    return FieldError("life.operating_cases", "must be at most 100 cases",
+                      static_cast<double>(s.operating_cases.size()));
+  }
+  for (size_t i = 0; i < s.operating_cases.size(); ++i) {
+    if (bad(s.operating_cases[i].share, 1e-12, 1e12)) {
+      return FieldError("life.operating_cases[" + std::to_string(i) + "].share",
+                        "must be positive (a share of the mileage)", s.operating_cases[i].share);
+    }
+  }
+  // A bound on the work one life may ask for: as many runs of its case(s).
+  const double runs = static_cast<double>(s.samples) * s.max_steps *
+                      static_cast<double>(std::max<size_t>(1, s.operating_cases.size()));
+  if (runs > 200000) {
+    return FieldError("life.samples",
+                      "times max_steps (times the operating cases) must be at most 200000 runs",
+                      runs);
   }
   if (s.threads < 1 || s.threads > 256) {
     return FieldError("life.threads", "must be between 1 and 256", s.threads);

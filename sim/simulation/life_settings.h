@@ -2,10 +2,22 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace wheelwear::simulation {
+
+struct Case;  // simulation.h
+
+// One of a life's operating cases: a share of the mileage run as its own case (the life's case
+// with its load, speed or friction changed).
+struct OperatingCase {
+  std::string name;
+  double share = 1;  // relative to the shares' sum
+  std::shared_ptr<const Case> c;
+};
 
 // Maintenance limits on the measures; 0 leaves one out.
 struct WheelLimits {
@@ -35,6 +47,9 @@ struct LifeSettings {
   double friction_spread = 0.15;
   double wear_coefficient_log_sd = 0.3;
   int threads = 1;  // samples run side by side
+  // Each step runs every operating case on the same profiles; each wheel's wear rate along its
+  // profile is their share-weighted mean. Empty: the life's case alone.
+  std::vector<OperatingCase> operating_cases;
 };
 
 // Empty when valid; else "life.field: reason (got value)".

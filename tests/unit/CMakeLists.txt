@@ -38,6 +38,7 @@ wheelwear_add_test(non_hertz_dynamics_test SOURCES non_hertz_dynamics_test.cc LI
 wheelwear_add_test(wheelset_contact_test SOURCES wheelset_contact_test.cc LIBS wheelwear_jobspec LABELS unit)
 wheelwear_add_test(own_profiles_test SOURCES own_profiles_test.cc LIBS wheelwear_jobspec LABELS unit)
 wheelwear_add_test(presets_test SOURCES presets_test.cc LIBS wheelwear_jobspec LABELS unit)
+wheelwear_add_test(life_spec_test SOURCES life_spec_test.cc LIBS wheelwear_jobspec LABELS unit)
 wheelwear_add_test(wear_depth_messages_test SOURCES wear_depth_messages_test.cc
   LIBS wheelwear_jobspec LABELS unit)
 wheelwear_add_test(event_hub_test SOURCES event_hub_test.cc LIBS wheelwear_server LABELS unit-threads)

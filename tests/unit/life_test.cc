@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -89,10 +90,89 @@ TEST(Life, BadSettingsNameTheField) {
   EXPECT_EQ(ValidateLife(s).value_or("").rfind("life.samples: ", 0), 0u);
   s.samples = 1000;  // 1000 x 400 steps: more runs than one life may take
   EXPECT_EQ(ValidateLife(s).value_or(""),
-            "life.samples: times max_steps must be at most 200000 runs (got 400000)");
+            "life.samples: times max_steps (times the operating cases) must be at most 200000 "
+            "runs (got 400000)");
   s.samples = 1;
   s.limits.hollow_max_m = -1;
   EXPECT_EQ(ValidateLife(s).value_or("").rfind("life.limits.hollow_max_m: ", 0), 0u);
+}
+
+// An operating case's share must be positive, and its runs count towards the bound.
+TEST(Life, OperatingCasesNeedPositiveSharesAndCountTowardsTheRuns) {
+  LifeSettings s;
+  s.limits = En15313Limits();
+  const auto c = std::make_shared<const Case>(TangentCase(1.0));
+  s.operating_cases = {{"empty", 1.0, c}, {"slow", 0.0, c}};
+  EXPECT_EQ(ValidateLife(s).value_or(""),
+            "life.operating_cases[1].share: must be positive (a share of the mileage) (got 0)");
+  s.operating_cases[1].share = 2.0;
+  s.samples = 300;  // 300 x 400 steps x 2 cases
+  EXPECT_EQ(ValidateLife(s).value_or("").rfind("life.samples: times max_steps (times the "
+                                               "operating cases) must be at most 200000 runs",
+                                               0),
+            0u);
+}
+
+// One operating case is the case itself, whatever its share: the same life to the bit.
+TEST(Life, OneOperatingCaseIsTheCaseAlone) {
+  const Case c = TangentCase(1.0);
+  LifeSettings s = ShortLife(c, 2e-4);
+  s.target_distance_m = 1000e3;
+  const LifeResult alone = RunLife(c, s);
+  s.operating_cases = {{"all", 3.7, std::make_shared<const Case>(c)}};
+  const LifeResult one = RunLife(c, s);
+  ASSERT_EQ(one.samples[0].steps.size(), alone.samples[0].steps.size());
+  for (size_t k = 0; k < alone.samples[0].steps.size(); ++k) {
+    EXPECT_EQ(one.samples[0].steps[k].distance_m, alone.samples[0].steps[k].distance_m);
+    EXPECT_EQ(one.samples[0].steps[k].profiles[1].z_m, alone.samples[0].steps[k].profiles[1].z_m);
+  }
+}
+
+// A mix wears at its shares' mean: its first step's rates per km are the shares' mean of the
+// cases' own (each run alone, as independent references), and its first step's length is the
+// wear step over the deepest mean rate per metre along any wheel's profile.
+TEST(Life, AMixWearsAtItsSharesMeanRate) {
+  Case a = TangentCase(1.0);
+  Case b = a;
+  b.vehicle.speed_m_per_s = 15.0;
+  b.vehicle.friction_coefficient = 0.3;
+  LifeSettings s = ShortLife(a, 1e-4);
+  s.max_steps = 1;
+  s.target_distance_m = 1e9;  // beyond the first step
+  s.tolerance_m = 1e-2;       // the first step accepted as it is
+  s.operating_cases = {{"fast", 1.0, std::make_shared<const Case>(a)},
+                       {"slow", 3.0, std::make_shared<const Case>(b)}};
+  const LifeResult mix = RunLife(a, s);
+  ASSERT_EQ(mix.samples[0].steps.size(), 2u) << mix.reason;
+  EXPECT_EQ(mix.samples[0].runs, 4);  // two cases, two steps' runs
+
+  // The references: each case run alone on the new profiles, held (as a life runs them).
+  auto held = [](Case x) {
+    x.wear.update_threshold_m3 = std::numeric_limits<double>::infinity();
+    x.wear.distance_amplification = 1.0;
+    return RunCase(x);
+  };
+  const CaseResult ra = held(a), rb = held(b);
+  const auto law = static_cast<size_t>(a.wear.driving);
+  double deepest = 0;
+  for (int w = 0; w < 4; ++w) {
+    for (int k = 0; k < wear::kWearLawCount; ++k) {
+      const double expected = 0.25 * ra.wheels[w].laws[k].volume_mm3_per_km +
+                              0.75 * rb.wheels[w].laws[k].volume_mm3_per_km;
+      EXPECT_NEAR(mix.samples[0].steps[0].wheels[w].volume_mm3_per_km[k], expected,
+                  1e-12 * std::abs(expected))
+          << w << " " << k;
+    }
+    const auto& da = ra.wheels[w].laws[law].depth_m;
+    const auto& db = rb.wheels[w].laws[law].depth_m;
+    ASSERT_EQ(da.size(), db.size());
+    for (size_t j = 0; j < da.size(); ++j) {
+      deepest = std::max(
+          deepest, 0.25 * da[j] / ra.summary.distance_m + 0.75 * db[j] / rb.summary.distance_m);
+    }
+  }
+  ASSERT_GT(deepest, 0);
+  EXPECT_NEAR(mix.samples[0].steps[1].distance_m, 1e-4 / deepest, 1e-9 / deepest);
 }
 
 // The volume taken off each wheel across the steps (the wear rates times the distance, as
