@@ -66,6 +66,8 @@ std::uint64_t JobManager::StoredRunEvents(const std::string& id) {
       break;
     }
     for (const auto& e : page) {
+      // A run's events carry their place (wear depths too); a state or result has none, and a
+      // build before run_index stored a run's progress, snapshots and history without one.
       if (e.run_index() == 0 && !e.has_progress() && !e.has_snapshot() && !e.has_history()) {
         continue;
       }

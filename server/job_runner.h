@@ -14,8 +14,8 @@
 namespace wheelwear::server {
 
 // The values of the time history per history event (and of the wear depth per wear-depth
-// event) at most: 32 KiB, within the smallest message
-// limit a daemon may be given (--max-message-bytes 64 KiB) with the column names beside them.
+// event) at most: 32 KiB, within the smallest message limit a daemon may be given
+// (--max-message-bytes 64 KiB) with the column names beside them.
 inline constexpr size_t kHistoryChunkValues = 4096;
 
 // Receives progress, snapshot and history events as the run makes them, each with its run_index;
