@@ -1,5 +1,6 @@
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -211,6 +212,34 @@ TEST(Fastsim, ForcesConvergeWithTheGrid) {
 }
 
 // The totals-only variant is the same computation.
+// Coulomb's law in every slipping cell (docs/model.md, "FASTSIM", departure 1): the traction is on
+// the bound, mu times Kalker's parabolic pressure 2N/(pi a b)(1 - x^2/a^2 - y^2/b^2), and opposes
+// the slip it leaves. An elongated patch (L1 != L2) with spin, on an odd number of strips (the
+// kernel walks strips in pairs, the last alone).
+TEST(Fastsim, EverySlippingCellIsOnTheBoundAndOpposesItsSlip) {
+  const double a = 9e-3, b = 4e-3;
+  const Fastsim fastsim(24, 17);
+  FastsimField field(24, 17);
+  fastsim.CalcField(Case(a, b, 1.2e-3, -8e-4, 0.6), &field);
+  const double g_max = kMu * 2.0 * kN / (std::numbers::pi * a * b);
+  int slipping = 0;
+  for (size_t k = 0; k < field.x_m.size(); ++k) {
+    if (!field.slipping[k]) continue;
+    ++slipping;
+    const double x = field.x_m[k], y = field.y_m[k];
+    const double bound = g_max * (1.0 - x * x / (a * a) - y * y / (b * b));
+    const double p = std::hypot(field.px_pa[k], field.py_pa[k]);
+    EXPECT_NEAR(p / bound, 1.0, 1e-11) << k;
+    const double s = std::hypot(field.slip_x[k], field.slip_y[k]);
+    const double cross = field.px_pa[k] * field.slip_y[k] - field.py_pa[k] * field.slip_x[k];
+    const double dot = field.px_pa[k] * field.slip_x[k] + field.py_pa[k] * field.slip_y[k];
+    EXPECT_LT(std::abs(cross) / (p * s), 1e-9) << k;
+    EXPECT_LT(dot, 0.0) << k;
+  }
+  EXPECT_GT(slipping, 40);
+  EXPECT_LT(slipping, 24 * 17);
+}
+
 TEST(Fastsim, TotalsVariantAgreesWithTheFieldVariant) {
   const Fastsim fastsim(20, 15);
   FastsimField field(20, 15);
