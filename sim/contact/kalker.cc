@@ -142,15 +142,22 @@ KalkerCoefficients CalcKalkerCoefficients(double a_over_b, double poisson_ratio)
   const double* knots = KnotsOfShape();
   int i = static_cast<int>(std::upper_bound(knots, knots + kRows, s) - knots) - 1;
   i = std::clamp(i, 0, kRows - 2);
-  // The nu-interpolated values of the four rows the cubic reads.
-  double near[4][3] = {};  // c11, c22, c23 of rows first .. first + 3
-  const int first = std::max(0, i - 1);
-  for (int k = first; k <= std::min(kRows - 1, i + 2); ++k) {
-    near[k - first][0] = InterpolateNu(kC11[k], nu);
-    near[k - first][1] = InterpolateNu(kC22[k], nu);
-    near[k - first][2] = InterpolateNu(kC23[k], nu);
+  // The table interpolated to nu, made once per thread for the nu last asked (a run keeps one
+  // material): every call would otherwise spend a hundred divisions on the same numbers.
+  struct AtNu {
+    double nu = -1;
+    double c[kRows][3];  // c11, c22, c23
+  };
+  thread_local AtNu table;
+  if (table.nu != nu) {
+    for (int k = 0; k < kRows; ++k) {
+      table.c[k][0] = InterpolateNu(kC11[k], nu);
+      table.c[k][1] = InterpolateNu(kC22[k], nu);
+      table.c[k][2] = InterpolateNu(kC23[k], nu);
+    }
+    table.nu = nu;
   }
-  auto column = [&](int c) { return [&near, first, c](int k) { return near[k - first][c]; }; };
+  auto column = [](int c) { return [c](int k) { return table.c[k][c]; }; };
   return {InterpolateShape(i, s, column(0)), InterpolateShape(i, s, column(1)),
           InterpolateShape(i, s, column(2)), InterpolateShape(i, s, [](int k) { return kC33[k]; })};
 }
