@@ -22,7 +22,8 @@ constexpr double kPi = std::numbers::pi;
 // below 1e-5 of mu + max(l), which leaves mu within about 1.5e-12 of that (quadratic
 // convergence, a small constant: checked against bisection over 20,000 trials). One reciprocal
 // per step serves both 1/(mu + l1) and 1/(mu + l2).
-void ProjectOntoBound(double l1, double l2, double g, double* tx, double* ty) {
+[[gnu::always_inline]] inline void ProjectOntoBound(double l1, double l2, double g, double* tx,
+                                                    double* ty) {
   if (l1 == l2) {  // Kalker's radial rule, exactly
     const double scale = g / std::sqrt(*tx * *tx + *ty * *ty);
     *tx *= scale;
@@ -140,7 +141,7 @@ struct StripWalk {
     return st;
   }
 
-  void Cell(State& st, int i) const {
+  [[gnu::always_inline]] void Cell(State& st, int i) const {
     const double y = st.strip.y;
     const double dx = st.dx;
     const double x = st.strip.half_length - (i + 0.5) * dx;
