@@ -219,6 +219,36 @@ std::optional<std::string> ReadBeside(const std::string& case_dir, const std::st
   return std::nullopt;
 }
 
+// A route file beside the case (`field`.file) read into the route's segments, the route's own
+// settings (a friction, say) kept over the file's.
+std::optional<std::string> InlineRouteFile(const std::string& case_dir, const std::string& field,
+                                           wheelwear::v1::Route* own_route) {
+  if (own_route->file().empty()) return std::nullopt;
+  const std::string name = own_route->file();
+  const std::filesystem::path path = std::filesystem::path(case_dir) / name;
+  std::string text;
+  if (auto e = ReadBeside(case_dir, name, field + ".file", &text)) return e;
+  wheelwear::v1::Route route;
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = false;
+  const auto status = google::protobuf::util::JsonStringToMessage(text, &route, options);
+  if (!status.ok()) {
+    std::string message(status.message());
+    return field + ".file: " + path.string() + ": " + message.substr(0, message.find('\n'));
+  }
+  if (!route.file().empty()) {
+    return field + ".file: " + path.string() + ": a route file names no file";
+  }
+  wheelwear::v1::Route merged = route;
+  wheelwear::v1::Route own = *own_route;
+  own.clear_file();
+  if (own.segments_size() > 0) return field + ": give segments or a file, not both";
+  merged.MergeFrom(own);
+  if (merged.name().empty()) merged.set_name(name);
+  *own_route = merged;
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::optional<std::string> InlineCaseFiles(const std::string& case_dir,
@@ -230,28 +260,15 @@ std::optional<std::string> InlineCaseFiles(const std::string& case_dir,
     if (m->name().empty()) m->set_name(m->file());
     m->clear_file();
   }
-  if (!spec->has_route() || spec->route().file().empty()) return std::nullopt;
-  const std::string name = spec->route().file();
-  const std::filesystem::path path = std::filesystem::path(case_dir) / name;
-  std::string text;
-  if (auto e = ReadBeside(case_dir, name, "route.file", &text)) return e;
-  wheelwear::v1::Route route;
-  google::protobuf::util::JsonParseOptions options;
-  options.ignore_unknown_fields = false;
-  const auto status = google::protobuf::util::JsonStringToMessage(text, &route, options);
-  if (!status.ok()) {
-    std::string message(status.message());
-    return "route.file: " + path.string() + ": " + message.substr(0, message.find('\n'));
+  if (spec->has_route()) {
+    if (auto e = InlineRouteFile(case_dir, "route", spec->mutable_route())) return e;
   }
-  if (!route.file().empty()) return "route.file: " + path.string() + ": a route file names no file";
-  // The case's own settings of the route (a friction, say) stay over the file's.
-  wheelwear::v1::Route merged = route;
-  wheelwear::v1::Route own = spec->route();
-  own.clear_file();
-  if (own.segments_size() > 0) return "route: give segments or a file, not both";
-  merged.MergeFrom(own);
-  if (merged.name().empty()) merged.set_name(name);
-  *spec->mutable_route() = merged;
+  for (int i = 0; i < spec->life().operating_cases_size(); ++i) {
+    auto* o = spec->mutable_life()->mutable_operating_cases(i);
+    if (!o->has_route()) continue;
+    const std::string field = "life.operating_cases[" + std::to_string(i) + "].route";
+    if (auto e = InlineRouteFile(case_dir, field, o->mutable_route())) return e;
+  }
   return std::nullopt;
 }
 
@@ -295,6 +312,12 @@ std::optional<std::string> ToLife(const wheelwear::v1::JobSpec& spec, const Prof
     if (o.has_load()) variant.set_load(o.load());
     if (o.has_speed_m_per_s()) variant.set_speed_m_per_s(o.speed_m_per_s());
     if (o.has_friction_coefficient()) variant.set_friction_coefficient(o.friction_coefficient());
+    if (o.has_route()) *variant.mutable_route() = o.route();
+    if (o.has_simulated_time_s()) {
+      variant.set_simulated_time_s(o.simulated_time_s());
+    } else if (o.has_route()) {
+      variant.clear_simulated_time_s();  // its own route's time, not the case's
+    }
     auto oc = std::make_shared<simulation::Case>();
     if (auto e = ToCase(variant, lookup, oc.get())) return where + "." + *e;
     s.operating_cases.push_back(

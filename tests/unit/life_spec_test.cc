@@ -1,8 +1,13 @@
 // A life case's operating cases (docs/cases.md, "Life cases"): each is the life's case with its
 // load, speed or friction changed, converted as any case (its load's defaults included), and its
 // errors are named under its place in the list.
+#include <unistd.h>
+
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -54,6 +59,74 @@ TEST(LifeSpec, EachOperatingCaseIsTheCaseWithItsChanges) {
   EXPECT_EQ(b.c->vehicle.friction_coefficient, 0.25);
   EXPECT_FALSE(a.c->life.has_value());
   EXPECT_EQ(a.c->wheel.y_m, c.wheel.y_m);
+}
+
+// A route's curves as short representative cases: an operating case's route and running time
+// replace the case's; without its own time it runs its own route's.
+TEST(LifeSpec, AnOperatingCasesRouteAndTimeReplaceTheCases) {
+  wheelwear::v1::JobSpec spec = TangentLife();
+  auto* curve = spec.mutable_life()->add_operating_cases();
+  curve->set_share(1);
+  auto* seg = curve->mutable_route()->add_segments();
+  seg->set_length_m(150);
+  seg->set_radius_m(600);
+  seg->set_direction(wheelwear::v1::CURVE_DIRECTION_LEFT);
+  seg->set_transition_m(40);
+  auto* short_tangent = spec.mutable_life()->add_operating_cases();
+  short_tangent->set_share(3);
+  short_tangent->set_simulated_time_s(1.5);
+  simulation::Case c;
+  ASSERT_EQ(ToCase(spec, BuiltinProfiles(), &c), std::nullopt);
+  const simulation::Case& a = *c.life->operating_cases[0].c;
+  const simulation::Case& b = *c.life->operating_cases[1].c;
+  ASSERT_EQ(a.route.segments.size(), 1u);
+  EXPECT_EQ(a.route.segments[0].radius_m, 600.0);
+  // Its route's running time at the case's speed, not the case's 3 s.
+  EXPECT_NEAR(a.dynamics.simulated_time_s, 150.0 / c.vehicle.speed_m_per_s, 1e-9);
+  EXPECT_TRUE(b.route.segments.empty());
+  EXPECT_EQ(b.dynamics.simulated_time_s, 1.5);
+  EXPECT_EQ(c.dynamics.simulated_time_s, 3.0);
+  // A route file beside the case is read for it, and its errors name its place.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("life_spec_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "curve.json") << R"({"segments": [{"length_m": 90, "radius_m": 800}]})";
+  std::ofstream(dir / "bad.json") << R"({"segments": [{"length_m": "long"}]})";
+  wheelwear::v1::JobSpec with_file = TangentLife();
+  auto* from_file = with_file.mutable_life()->add_operating_cases();
+  from_file->set_share(1);
+  from_file->mutable_route()->set_file("curve.json");
+  ASSERT_EQ(InlineCaseFiles(dir.string(), &with_file), std::nullopt);
+  EXPECT_EQ(with_file.life().operating_cases(0).route().segments(0).radius_m(), 800.0);
+  EXPECT_EQ(with_file.life().operating_cases(0).route().name(), "curve.json");
+  from_file->mutable_route()->Clear();
+  from_file->mutable_route()->set_file("bad.json");
+  auto error = InlineCaseFiles(dir.string(), &with_file);
+  ASSERT_TRUE(error.has_value());
+  EXPECT_THAT(*error, HasSubstr("life.operating_cases[0].route.file: "));
+  std::filesystem::remove_all(dir);
+}
+
+// The examples with operating cases convert, their cases as the files say.
+TEST(LifeSpec, TheOperatingCaseExamplesConvert) {
+  const std::string dir = std::string(WHEELWEAR_SOURCE_DIR) + "/examples/life";
+  for (const auto& [file, names] : {std::pair<std::string, std::vector<std::string>>{
+                                        "aar-1in20-empty-and-loaded.json", {"empty", "loaded"}},
+                                    {"freight-line-aar-1in20-representative.json",
+                                     {"tangent", "R2000", "R1000", "R600", "R300"}}}) {
+    std::ifstream in(dir + "/" + file);
+    std::stringstream text;
+    text << in.rdbuf();
+    wheelwear::v1::JobSpec spec;
+    ASSERT_EQ(ParseCaseJson(text.str(), &spec), std::nullopt) << file;
+    ASSERT_EQ(InlineCaseFiles(dir, &spec), std::nullopt) << file;
+    simulation::Case c;
+    ASSERT_EQ(ToCase(spec, BuiltinProfiles(), &c), std::nullopt) << file;
+    ASSERT_EQ(c.life->operating_cases.size(), names.size()) << file;
+    for (size_t i = 0; i < names.size(); ++i) {
+      EXPECT_EQ(c.life->operating_cases[i].name, names[i]) << file;
+    }
+  }
 }
 
 TEST(LifeSpec, AnOperatingCasesErrorNamesItsPlace) {

@@ -247,6 +247,14 @@ class ClientTest(DaemonTestCase):
         with self.assertRaises(wheelwear.WheelwearError) as e:
             self.client.submit(quickstart(route=bad))
         self.assertIn("route.segments[0].radius_m", e.exception.message)
+        # A life's operating case may name its own route file, read the same way.
+        life = quickstart(wear={"physical": {"wear_index_m2_per_n": 1.74e-13}},
+                          life={"operating_cases": [{"share": 1}, {"share": 2, "route": {"file": "line.json"}}]})
+        spec = wheelwear.client.load_case(self.file("life.json", json.dumps(life)))
+        self.assertEqual(len(spec.life.operating_cases[1].route.segments), 2)
+        self.assertEqual(spec.life.operating_cases[1].route.name, "line.json")
+        with self.assertRaisesRegex(ValueError, r"life\.operating_cases\[1\]\.route\.file: a case given"):
+            wheelwear.client.load_case(life)
 
     def test_bad_input_raises_with_the_field_named(self):
         with self.assertRaises(wheelwear.WheelwearError) as e:

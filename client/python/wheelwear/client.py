@@ -101,7 +101,10 @@ def load_case(case: CaseLike) -> job_pb2.JobSpec:
         data, what = case, "case"
     spec = _parse_json(job_pb2.JobSpec(), data, what)
     if spec.HasField("route") and spec.route.file:
-        _inline_route_file(spec, case_dir)
+        _inline_route_file(spec.route, "route", case_dir)
+    for i, case in enumerate(spec.life.operating_cases):
+        if case.HasField("route") and case.route.file:
+            _inline_route_file(case.route, f"life.operating_cases[{i}].route", case_dir)
     measured = spec.track.measured
     if spec.track.HasField("measured") and measured.file:
         if case_dir is None:
@@ -123,25 +126,25 @@ def load_case(case: CaseLike) -> job_pb2.JobSpec:
     return spec
 
 
-def _inline_route_file(spec, case_dir: Optional[pathlib.Path]) -> None:
-    """A route file named by the case (route.file, beside the case file) read into its segments,
-    as the CLI does: the daemon reads no client files. The case's own route settings stay over
-    the file's."""
+def _inline_route_file(target, field: str, case_dir: Optional[pathlib.Path]) -> None:
+    """A route file named by the case (`field`.file, beside the case file) read into the route's
+    segments, as the CLI does: the daemon reads no client files. The route's own settings stay
+    over the file's."""
     if case_dir is None:
-        raise ValueError("route.file: a case given as a dict or JobSpec names no folder to read "
-                         f"{spec.route.file!r} from: give the route's segments or the case's path")
-    path = case_dir / spec.route.file
-    route = _parse_json(job_pb2.Route(), _load_json_file(path), f"route.file: {path}")
+        raise ValueError(f"{field}.file: a case given as a dict or JobSpec names no folder to read "
+                         f"{target.file!r} from: give the route's segments or the case's path")
+    path = case_dir / target.file
+    route = _parse_json(job_pb2.Route(), _load_json_file(path), f"{field}.file: {path}")
     own = job_pb2.Route()
-    own.CopyFrom(spec.route)
+    own.CopyFrom(target)
     own.ClearField("file")
     if own.segments:
-        raise ValueError("route: give segments or a file, not both")
-    name = spec.route.file
+        raise ValueError(f"{field}: give segments or a file, not both")
+    name = target.file
     route.MergeFrom(own)
     if not route.name:
         route.name = name
-    spec.route.CopyFrom(route)
+    target.CopyFrom(route)
 
 
 def _message_dict(message) -> Dict[str, Any]:
