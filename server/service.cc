@@ -75,6 +75,15 @@ grpc::Status RequireJobId(const std::string& job_id) {
   return grpc::Status::OK;
 }
 
+// A stored stream's messages in order, CANCELLED when the reader goes away.
+template <typename Message>
+grpc::Status WriteAll(const std::vector<Message>& messages, grpc::ServerWriter<Message>* writer) {
+  for (const Message& m : messages) {
+    if (!writer->Write(m)) return {grpc::StatusCode::CANCELLED, "the reader went away"};
+  }
+  return grpc::Status::OK;
+}
+
 }  // namespace
 
 grpc::Status WheelwearService::SubmitJob(grpc::ServerContext* context,
@@ -185,10 +194,7 @@ grpc::Status WheelwearService::GetTimeHistory(grpc::ServerContext* context,
   if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
   std::vector<v1::HistoryChunk> chunks;
   if (grpc::Status s = jobs_->TimeHistory(request->job_id(), &chunks); !s.ok()) return s;
-  for (const auto& c : chunks) {
-    if (!writer->Write(c)) return {grpc::StatusCode::CANCELLED, "the reader went away"};
-  }
-  return grpc::Status::OK;
+  return WriteAll(chunks, writer);
 }
 
 grpc::Status WheelwearService::GetWearDepth(grpc::ServerContext* context,
@@ -198,10 +204,7 @@ grpc::Status WheelwearService::GetWearDepth(grpc::ServerContext* context,
   if (grpc::Status s = RequireJobId(request->job_id()); !s.ok()) return s;
   std::vector<v1::WearDepth> depths;
   if (grpc::Status s = jobs_->WearDepth(request->job_id(), &depths); !s.ok()) return s;
-  for (const auto& d : depths) {
-    if (!writer->Write(d)) return {grpc::StatusCode::CANCELLED, "the reader went away"};
-  }
-  return grpc::Status::OK;
+  return WriteAll(depths, writer);
 }
 
 grpc::Status WheelwearService::DeleteJob(grpc::ServerContext* context,

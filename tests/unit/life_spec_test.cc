@@ -19,12 +19,19 @@ namespace {
 
 using ::testing::HasSubstr;
 
-wheelwear::v1::JobSpec TangentLife() {
-  std::ifstream in(std::string(WHEELWEAR_SOURCE_DIR) + "/examples/life/aar-1in20-tangent.json");
+const std::string kLifeExamples = std::string(WHEELWEAR_SOURCE_DIR) + "/examples/life";
+
+wheelwear::v1::JobSpec Example(const std::string& file) {
+  std::ifstream in(kLifeExamples + "/" + file);
   std::stringstream text;
   text << in.rdbuf();
   wheelwear::v1::JobSpec spec;
-  EXPECT_EQ(ParseCaseJson(text.str(), &spec), std::nullopt);
+  EXPECT_EQ(ParseCaseJson(text.str(), &spec), std::nullopt) << file;
+  return spec;
+}
+
+wheelwear::v1::JobSpec TangentLife() {
+  wheelwear::v1::JobSpec spec = Example("aar-1in20-tangent.json");
   spec.clear_time_step_s();  // each load's own default
   return spec;
 }
@@ -109,17 +116,12 @@ TEST(LifeSpec, AnOperatingCasesRouteAndTimeReplaceTheCases) {
 
 // The examples with operating cases convert, their cases as the files say.
 TEST(LifeSpec, TheOperatingCaseExamplesConvert) {
-  const std::string dir = std::string(WHEELWEAR_SOURCE_DIR) + "/examples/life";
   for (const auto& [file, names] : {std::pair<std::string, std::vector<std::string>>{
                                         "aar-1in20-empty-and-loaded.json", {"empty", "loaded"}},
                                     {"freight-line-aar-1in20-representative.json",
                                      {"tangent", "R2000", "R1000", "R600", "R300"}}}) {
-    std::ifstream in(dir + "/" + file);
-    std::stringstream text;
-    text << in.rdbuf();
-    wheelwear::v1::JobSpec spec;
-    ASSERT_EQ(ParseCaseJson(text.str(), &spec), std::nullopt) << file;
-    ASSERT_EQ(InlineCaseFiles(dir, &spec), std::nullopt) << file;
+    wheelwear::v1::JobSpec spec = Example(file);
+    ASSERT_EQ(InlineCaseFiles(kLifeExamples, &spec), std::nullopt) << file;
     simulation::Case c;
     ASSERT_EQ(ToCase(spec, BuiltinProfiles(), &c), std::nullopt) << file;
     ASSERT_EQ(c.life->operating_cases.size(), names.size()) << file;
