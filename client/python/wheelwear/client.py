@@ -102,9 +102,9 @@ def load_case(case: CaseLike) -> job_pb2.JobSpec:
     spec = _parse_json(job_pb2.JobSpec(), data, what)
     if spec.HasField("route") and spec.route.file:
         _inline_route_file(spec.route, "route", case_dir)
-    for i, case in enumerate(spec.life.operating_cases):
-        if case.HasField("route") and case.route.file:
-            _inline_route_file(case.route, f"life.operating_cases[{i}].route", case_dir)
+    for i, operating in enumerate(spec.life.operating_cases):
+        if operating.HasField("route") and operating.route.file:
+            _inline_route_file(operating.route, f"life.operating_cases[{i}].route", case_dir)
     measured = spec.track.measured
     if spec.track.HasField("measured") and measured.file:
         if case_dir is None:
@@ -245,8 +245,8 @@ def result_dict(r) -> Dict[str, Any]:
 @dataclasses.dataclass(frozen=True)
 class Event:
     """One event of a job: `kind` is "progress", "snapshot", "history", "wear_depth", "state" or
-    "result";
-    `payload` the message of that kind (job_pb2.Progress, ...); `raw` the whole JobEvent."""
+    "result"; `payload` the message of that kind (job_pb2.Progress, ...); `raw` the whole
+    JobEvent."""
 
     seq: int
     kind: str
