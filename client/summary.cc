@@ -97,15 +97,14 @@ nlohmann::json SummaryJson(const wheelwear::v1::Result& r, const simulation::Cas
   }
   // A life's operating cases, their shares as fractions of the mileage.
   if (c.life && !c.life->operating_cases.empty()) {
-    double sum = 0;
-    for (const auto& o : c.life->operating_cases) sum += o.share;
+    const std::vector<double> share = simulation::ShareFractions(c.life->operating_cases);
     nlohmann::json cases = nlohmann::json::array();
     for (size_t i = 0; i < c.life->operating_cases.size(); ++i) {
       const simulation::OperatingCase& o = c.life->operating_cases[i];
       const auto& given = spec.life().operating_cases(static_cast<int>(i));
       const auto load = given.has_load() ? given.load() : spec.load();
       cases.push_back({{"name", o.name},
-                       {"share", o.share / sum},
+                       {"share", share[i]},
                        {"load", load == wheelwear::v1::VEHICLE_LOAD_FULL ? "full" : "empty"},
                        {"speed_m_per_s", o.c->vehicle.speed_m_per_s},
                        {"friction_coefficient", o.c->vehicle.friction_coefficient},

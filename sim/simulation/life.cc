@@ -143,12 +143,8 @@ class SampleRun {
       runs_.push_back({"", c});
       share_.push_back(1.0);
     } else {
-      double sum = 0;
-      for (const OperatingCase& o : s.operating_cases) sum += o.share;
-      for (const OperatingCase& o : s.operating_cases) {
-        runs_.push_back({o.name, *o.c});
-        share_.push_back(o.share / sum);
-      }
+      for (const OperatingCase& o : s.operating_cases) runs_.push_back({o.name, *o.c});
+      share_ = ShareFractions(s.operating_cases);
     }
     for (auto& [name, run] : runs_) {
       ScaleFriction(out->friction_factor, &run);
@@ -339,6 +335,14 @@ class SampleRun {
 };
 
 }  // namespace
+
+std::vector<double> ShareFractions(const std::vector<OperatingCase>& cases) {
+  double sum = 0;
+  for (const OperatingCase& o : cases) sum += o.share;
+  std::vector<double> out;
+  for (const OperatingCase& o : cases) out.push_back(o.share / sum);
+  return out;
+}
 
 WheelLimits En15313Limits() { return {0.036, 0.022, 0.0065, 0.002}; }
 

@@ -52,6 +52,9 @@ struct LifeSettings {
   std::vector<OperatingCase> operating_cases;
 };
 
+// Each operating case's share as a fraction of the mileage (the shares over their sum).
+std::vector<double> ShareFractions(const std::vector<OperatingCase>& cases);
+
 // Empty when valid; else "life.field: reason (got value)".
 std::optional<std::string> ValidateLife(const LifeSettings& s);
 
