@@ -59,37 +59,37 @@ void ScaleWear(double f, wear::WearLaw* law) {
   u.catastrophic_offset *= f;
 }
 
-// The largest difference of two runs' depth rates (per metre run) of the driving law.
-double MaxRate(const CaseResult& r, size_t law) {
+// Each wheel's depth rate along its profile (per element, per metre run).
+struct Rates {
+  std::vector<double> of[4];
+};
+
+double MaxRate(const Rates& r) {
   double m = 0;
-  for (const WheelResult& w : r.wheels) {
-    for (const double d : w.laws[law].depth_m) m = std::max(m, d);
+  for (const auto& wheel : r.of) {
+    for (const double d : wheel) m = std::max(m, d);
   }
-  return r.summary.distance_m > 0 ? m / r.summary.distance_m : 0.0;
+  return m;
 }
-double MaxRateDifference(const CaseResult& a, const CaseResult& b, size_t law) {
+
+// The largest difference of two runs' rates.
+double MaxRateDifference(const Rates& a, const Rates& b) {
   double m = 0;
   for (int w = 0; w < 4; ++w) {
-    const auto& da = a.wheels[w].laws[law].depth_m;
-    const auto& db = b.wheels[w].laws[law].depth_m;
-    for (size_t i = 0; i < da.size() && i < db.size(); ++i) {
-      m = std::max(m, std::abs(da[i] / a.summary.distance_m - db[i] / b.summary.distance_m));
+    for (size_t i = 0; i < a.of[w].size() && i < b.of[w].size(); ++i) {
+      m = std::max(m, std::abs(a.of[w][i] - b.of[w][i]));
     }
   }
   return m;
 }
 
-// Adds Heun's signed correction (r_b - r_a) ds / 2 of wheel w, element by element, to `sum`: the
+// Adds Heun's signed correction (b - a) ds / 2 of one wheel, element by element, to `sum`: the
 // global error of the Euler steps, whose noise from one run to the next cancels instead of
 // adding up.
-void AddCorrection(const CaseResult& a, const CaseResult& b, int w, size_t law, double ds,
+void AddCorrection(const std::vector<double>& a, const std::vector<double>& b, double ds,
                    std::vector<double>* sum) {
-  const auto& da = a.wheels[w].laws[law].depth_m;
-  const auto& db = b.wheels[w].laws[law].depth_m;
-  sum->resize(da.size(), 0.0);
-  for (size_t i = 0; i < da.size() && i < db.size(); ++i) {
-    (*sum)[i] += 0.5 * ds * (db[i] / b.summary.distance_m - da[i] / a.summary.distance_m);
-  }
+  sum->resize(a.size(), 0.0);
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i) (*sum)[i] += 0.5 * ds * (b[i] - a[i]);
 }
 
 // The runs of several operating cases on the same profiles as one run: each wheel's depth and
@@ -155,6 +155,7 @@ class SampleRun {
       run.dynamics_only = false;
       run.life.reset();
     }
+    for (int w = 0; w < 4; ++w) grids_.emplace_back(NewWheel(c, w), c.geometry.smoothing);
   }
 
   // Returns false when cancelled.
@@ -168,6 +169,7 @@ class SampleRun {
     }
     CaseResult cur = Dynamics(profiles);
     if (!Completed(cur)) return true;
+    Rates cur_rates = AppliedRates(cur, profiles);
     double removed[4] = {0, 0, 0, 0};
     Record(0, 0, 0, profiles, removed, cur);
     if (on_step && !on_step(out_->steps.back())) return false;
@@ -176,7 +178,8 @@ class SampleRun {
     std::vector<double> global_error[4];
     while (distance < s_.target_distance_m * (1 - 1e-12) &&
            static_cast<int>(out_->steps.size()) <= s_.max_steps && !AllReached()) {
-      const double rate = MaxRate(cur, law_);
+      DropHeld(&cur_rates);  // wheels that reached their limit in the last step
+      const double rate = MaxRate(cur_rates);
       if (!(rate > 0)) {
         Stop("no wear: the driving law removes nothing on this case");
         return true;
@@ -184,11 +187,17 @@ class SampleRun {
       const double ds = std::min(h / rate, s_.target_distance_m - distance);
       profile::Profile next[4];
       double step_volume[4] = {0, 0, 0, 0};
-      for (int w = 0; w < 4; ++w) next[w] = Advance(profiles[w], cur, w, ds, &step_volume[w]);
+      for (int w = 0; w < 4; ++w) {
+        // A wheel at a limit is held as it reached it: due for re-profiling, it stays on the
+        // vehicle as it is while the others wear on (docs/model.md, "Wheel life").
+        next[w] = out_->wheels[w].reached ? profiles[w]
+                                          : Advance(profiles[w], cur, w, ds, &step_volume[w]);
+      }
       CaseResult after = Dynamics(next);
       if (!Completed(after)) return true;
+      Rates after_rates = AppliedRates(after, next);
       // Heun: the trapezoidal step differs from Euler's by (r1 - r0) ds / 2.
-      const double error = 0.5 * ds * MaxRateDifference(cur, after, law_);
+      const double error = 0.5 * ds * MaxRateDifference(cur_rates, after_rates);
       if (error > 2 * tol && h > h_min * (1 + 1e-9)) {
         h = std::max(h_min, h * std::max(0.25, 0.9 * std::sqrt(tol / error)));
         continue;  // taken again from the same profiles, smaller
@@ -198,13 +207,14 @@ class SampleRun {
       for (int w = 0; w < 4; ++w) {
         profiles[w] = std::move(next[w]);
         removed[w] += step_volume[w];
-        AddCorrection(cur, after, w, law_, ds, &global_error[w]);
+        AddCorrection(cur_rates.of[w], after_rates.of[w], ds, &global_error[w]);
         for (const double e : global_error[w])
           wheel_error[w] = std::max(wheel_error[w], std::abs(e));
       }
       Record(distance, rate * ds, error, profiles, removed, after);
       CheckLimits(ds, wheel_error);
       cur = std::move(after);
+      cur_rates = std::move(after_rates);
       h = std::clamp(h * std::min(2.0, 0.9 * std::sqrt(tol / std::max(error, 1e-300))), h_min,
                      h_max);
       if (on_step && !on_step(out_->steps.back())) return false;
@@ -262,9 +272,37 @@ class SampleRun {
     for (double& x : v) x *= scale;
     ww.AddElementVolumes(v);
     *volume = ww.pending_volume_m3();
-    const double wavelength =
-        std::max(runs_[0].second.wear.smoothing_wavelength_m, 4.0 * wr.mean_patch_half_width_m);
-    return ww.Update(NominalRadiusM(base_, w), wavelength);
+    return ww.Update(NominalRadiusM(base_, w), Wavelength(r, w));
+  }
+
+  // The smoothing wavelength of wheel w's update after run `r`: twice its patches' lateral
+  // footprint on the profile, at least the law's.
+  double Wavelength(const CaseResult& r, int w) const {
+    return std::max(runs_[0].second.wear.smoothing_wavelength_m,
+                    4.0 * r.wheels[w].mean_patch_half_width_m);
+  }
+
+  // Each wheel's depth rate of the driving law on `profiles` (where run `r` ran) as its update
+  // applies it (smoothed over the update's wavelength): the wear step bounds what a step removes
+  // from a profile, not the unsmoothed peak of a patch that stays in one place.
+  Rates AppliedRates(const CaseResult& r, const profile::Profile profiles[4]) const {
+    Rates out;
+    if (!(r.summary.distance_m > 0)) return out;
+    for (int w = 0; w < 4; ++w) {
+      out.of[w] = grids_[static_cast<size_t>(w)].AppliedDepth(
+          profiles[w], base_.geometry.smoothing, r.wheels[w].laws[law_].element_volume_m3,
+          NominalRadiusM(base_, w), Wavelength(r, w));
+      for (double& d : out.of[w]) d /= r.summary.distance_m;
+    }
+    DropHeld(&out);
+    return out;
+  }
+
+  // A wheel held at its limit neither wears nor sets the step.
+  void DropHeld(Rates* r) const {
+    for (int w = 0; w < 4; ++w) {
+      if (out_->wheels[w].reached) r->of[w].clear();
+    }
   }
 
   void Record(double distance, double depth, double error, const profile::Profile profiles[4],
@@ -329,6 +367,7 @@ class SampleRun {
   // The runs a step takes (the operating cases, or the case alone), with their shares.
   std::vector<std::pair<std::string, Case>> runs_;
   std::vector<double> share_;
+  std::vector<wear::WearGrid> grids_;  // each wheel's, as Advance's WheelWear has it
   const LifeSettings& s_;
   LifeSample* out_;
   size_t law_;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "sim/core/units.h"
 
@@ -36,21 +37,50 @@ double WearGrid::Map(double wheel_y, double delta, bool mirror, const std::vecto
   return total;
 }
 
-std::vector<double> WearGrid::Depth(const profile::Profile& p,
-                                    const profile::SmoothingOptions& smoothing,
-                                    const std::vector<double>& volume, double r0) const {
+std::vector<double> WearGrid::VolumePerDepth(const profile::Profile& p,
+                                             const profile::SmoothingOptions& smoothing,
+                                             double r0) const {
   profile::SmoothingOptions resample_only = smoothing;
   resample_only.cutoff_wavelength_m = 0;
   const profile::SmoothProfile s(p, resample_only);
   const profile::SmoothProfile smooth(p, smoothing);
   const double z_taping = s.Z(0.0);
-  std::vector<double> depth(size_, 0.0);
+  std::vector<double> w(size_);
   for (size_t i = 0; i < size_; ++i) {
     const double y = y_m(i);
     const double slope = smooth.Slope(y);
     const double ds = step_ * std::sqrt(1 + slope * slope);
     const double r = r0 - (s.Z(y) - z_taping);
-    depth[i] = volume[i] / (2 * std::numbers::pi * r * ds);
+    w[i] = 2 * std::numbers::pi * r * ds;
+  }
+  return w;
+}
+
+std::vector<double> WearGrid::Depth(const profile::Profile& p,
+                                    const profile::SmoothingOptions& smoothing,
+                                    const std::vector<double>& volume, double r0) const {
+  std::vector<double> depth = VolumePerDepth(p, smoothing, r0);
+  for (size_t i = 0; i < size_; ++i) depth[i] = volume[i] / depth[i];
+  return depth;
+}
+
+std::vector<double> WearGrid::AppliedDepth(const profile::Profile& p,
+                                           const profile::SmoothingOptions& smoothing,
+                                           const std::vector<double>& volume, double r0,
+                                           double wavelength) const {
+  const std::vector<double> per_depth = VolumePerDepth(p, smoothing, r0);
+  std::vector<double> depth(size_);
+  for (size_t i = 0; i < size_; ++i) depth[i] = volume[i] / per_depth[i];
+  if (!(wavelength > 0)) return depth;
+  depth = profile::WhittakerSmooth(depth, std::pow(wavelength / (2 * std::numbers::pi * step_), 4));
+  double wanted = 0, got = 0;
+  for (size_t i = 0; i < size_; ++i) {
+    depth[i] = std::max(depth[i], 0.0);  // smoothing must not add material
+    wanted += volume[i];
+    got += depth[i] * per_depth[i];
+  }
+  if (got > 0) {
+    for (double& d : depth) d *= wanted / got;
   }
   return depth;
 }
@@ -118,41 +148,24 @@ const profile::Profile& WheelWear::Update(double nominal_radius_m, double smooth
   const size_t n = volume_.size();
   const double z_taping = s.Z(0.0);
   const double step = grid_.step_m();
-  std::vector<double> depth = grid_.Depth(profile_, smoothing_, volume_, nominal_radius_m);
-  const double wavelength =
-      smoothing_wavelength_m >= 0 ? smoothing_wavelength_m : law_.smoothing_wavelength_m;
-  if (wavelength > 0) {
-    depth =
-        profile::WhittakerSmooth(depth, std::pow(wavelength / (2 * std::numbers::pi * step), 4));
-    for (double& d : depth) d = std::max(d, 0.0);  // smoothing must not add material
-  }
+  const std::vector<double> depth = grid_.AppliedDepth(
+      profile_, smoothing_, volume_, nominal_radius_m,
+      smoothing_wavelength_m >= 0 ? smoothing_wavelength_m : law_.smoothing_wavelength_m);
   // Material removed normal to the surface (the wheel's material lies above its curve): a depth d
   // along the normal raises the graph by d sqrt(1 + z'^2) at the same y, to first order. Applied
   // that way the lateral grid stays as it is (steep flanks included) and the removed volume is
   // the integral of 2 pi r d ds, the pending volume by construction.
-  auto apply = [&](double scale, std::vector<double>* z_new) {
-    z_new->resize(n);
-    for (size_t i = 0; i < n; ++i) {
-      const double slope = smooth.Slope(s.grid_y(i));
-      (*z_new)[i] = s.grid_z()[i] + scale * depth[i] * std::sqrt(1 + slope * slope);
-    }
-  };
+  std::vector<double> z_new(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double slope = smooth.Slope(s.grid_y(i));
+    z_new[i] = s.grid_z()[i] + depth[i] * std::sqrt(1 + slope * slope);
+  }
   // The volume between the old and the new profile, around the circumference.
-  auto removed = [&](const std::vector<double>& z_new) {
-    double v = 0;
-    for (size_t i = 0; i < n; ++i) {
-      const double r = nominal_radius_m - (s.grid_z()[i] - z_taping);
-      v += 2 * std::numbers::pi * r * (z_new[i] - s.grid_z()[i]) * step;
-    }
-    return v;
-  };
-  std::vector<double> z_new;
-  apply(1.0, &z_new);
-  // The smoothing of the depth moves some volume between elements of other radii; one
-  // correction of the scale restores the pending volume to rounding.
-  const double got = removed(z_new);
-  if (got > 0) apply(pending_volume_m3_ / got, &z_new);
-  last_measured_m3_ = removed(z_new);
+  last_measured_m3_ = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double r = nominal_radius_m - (s.grid_z()[i] - z_taping);
+    last_measured_m3_ += 2 * std::numbers::pi * r * (z_new[i] - s.grid_z()[i]) * step;
+  }
   profile::Profile next = profile_;
   next.y_m.resize(n);
   next.z_m = z_new;

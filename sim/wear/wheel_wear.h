@@ -34,8 +34,21 @@ class WearGrid {
   // height, `nominal_radius_m` at the taping line) over the element's arc length.
   std::vector<double> Depth(const profile::Profile& p, const profile::SmoothingOptions& smoothing,
                             const std::vector<double>& volume_m3, double nominal_radius_m) const;
+  // The depth a profile update removes from `p` for `volume_m3`: Depth smoothed by Whittaker's
+  // smoother over `wavelength_m` (0: not smoothed), never below 0, and scaled to remove exactly
+  // `volume_m3` again (the smoothing moves volume between elements of other radii, and the
+  // clipping of its negative lobes adds some).
+  std::vector<double> AppliedDepth(const profile::Profile& p,
+                                   const profile::SmoothingOptions& smoothing,
+                                   const std::vector<double>& volume_m3, double nominal_radius_m,
+                                   double wavelength_m) const;
 
  private:
+  // The volume per unit depth of each element of `p`: 2 pi r times its arc length.
+  std::vector<double> VolumePerDepth(const profile::Profile& p,
+                                     const profile::SmoothingOptions& smoothing,
+                                     double nominal_radius_m) const;
+
   double y0_, step_;
   size_t size_;
 };

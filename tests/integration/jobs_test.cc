@@ -863,7 +863,7 @@ TEST_F(JobsTest, ALifeJobSurvivesKillNineWithTheResultOfAnUninterruptedRun) {
   Start({"--workers", "1"});
   auto spec_json = ShortLifeCase();
   spec_json["life"]["target_distance_km"] = 30000;
-  spec_json["life"]["wear_step_m"] = 5e-5;
+  spec_json["life"]["wear_step_m"] = 2e-5;
   spec_json["life"]["limits"] = {{"hollow_max_m", 1e-3}};  // not reached: the target ends it
   v1::JobSpec spec;
   ASSERT_FALSE(jobspec::ParseCaseJson(spec_json.dump(), &spec).has_value());

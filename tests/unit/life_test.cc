@@ -1,10 +1,12 @@
 // Wheel life over mileage (sim/simulation/life.h).
 #include "sim/simulation/life.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -42,6 +44,42 @@ LifeSettings ShortLife(const Case& c, double wear_step_m) {
   s.wear_step_m = wear_step_m;
   s.target_distance_m = 4000e3;
   return s;
+}
+
+// The wear depth of profile `p` (on the wear grid, as a life's worn profiles are) below the new
+// profile of case `c`, normal to the surface at each of its points: vertically it is 1/cos of
+// the slope deeper on a flank.
+std::vector<double> NormalWearDepth(const Case& c, const profile::Profile& p) {
+  profile::SmoothingOptions resample = c.geometry.smoothing;
+  resample.cutoff_wavelength_m = 0;  // the new profile on the wear grid, unsmoothed
+  const profile::SmoothProfile before(c.wheel, resample);
+  std::vector<double> d(p.y_m.size());
+  for (size_t i = 0; i < d.size(); ++i) {
+    const double slope = before.Slope(p.y_m[i]);
+    d[i] = (p.z_m[i] - before.Z(p.y_m[i])) / std::sqrt(1 + slope * slope);
+  }
+  return d;
+}
+
+// The deepest wear one step of a life adds to any wheel, measured from its profiles: step n's
+// profile against step n - 1's (step 0 holds the new profile's own points, so step 1 is
+// measured from the new profile), normal to the surface worn, as the contact sees it (smoothed).
+double DeepestStepWear(const Case& c, const LifeSample& s, size_t n) {
+  profile::SmoothingOptions resample = c.geometry.smoothing;
+  resample.cutoff_wavelength_m = 0;
+  double deepest = 0;
+  for (int w = 0; w < 4; ++w) {
+    const profile::Profile& was = n > 1 ? s.steps[n - 1].profiles[w] : c.wheel;
+    const profile::SmoothProfile surface(was, c.geometry.smoothing);
+    const profile::SmoothProfile before(was, resample);
+    const profile::Profile& now = s.steps[n].profiles[w];
+    for (size_t i = 0; i < now.y_m.size(); ++i) {
+      const double slope = surface.Slope(now.y_m[i]);
+      deepest =
+          std::max(deepest, (now.z_m[i] - before.Z(now.y_m[i])) / std::sqrt(1 + slope * slope));
+    }
+  }
+  return deepest;
 }
 
 // Hyndman and Fan's type 7, worked by hand: on {1, 2, 3, 4} the 10 % point lies 0.3 of the way
@@ -153,8 +191,6 @@ TEST(Life, AMixWearsAtItsSharesMeanRate) {
     return RunCase(x);
   };
   const CaseResult ra = held(a), rb = held(b);
-  const auto law = static_cast<size_t>(a.wear.driving);
-  double deepest = 0;
   for (int w = 0; w < 4; ++w) {
     for (int k = 0; k < wear::kWearLawCount; ++k) {
       const double expected = 0.25 * ra.wheels[w].laws[k].volume_mm3_per_km +
@@ -163,16 +199,27 @@ TEST(Life, AMixWearsAtItsSharesMeanRate) {
                   1e-12 * std::abs(expected))
           << w << " " << k;
     }
-    const auto& da = ra.wheels[w].laws[law].depth_m;
-    const auto& db = rb.wheels[w].laws[law].depth_m;
-    ASSERT_EQ(da.size(), db.size());
-    for (size_t j = 0; j < da.size(); ++j) {
-      deepest = std::max(
-          deepest, 0.25 * da[j] / ra.summary.distance_m + 0.75 * db[j] / rb.summary.distance_m);
-    }
   }
-  ASSERT_GT(deepest, 0);
-  EXPECT_NEAR(mix.samples[0].steps[1].distance_m, 1e-4 / deepest, 1e-9 / deepest);
+  // The mix's step is as long as its deepest wear, as the profiles show it, takes to reach the
+  // wear step (to the update's volume correction, well under 1 %).
+  EXPECT_NEAR(DeepestStepWear(a, mix.samples[0], 1), 1e-4, 1e-6);
+}
+
+// The wear step bounds what a step takes off any wheel, measured from the profiles themselves
+// (the depth an update applies, after its smoothing), and the first step reaches it: the
+// step's length follows from the smoothed depth, not from the unsmoothed peak of a patch that
+// dwells in one place.
+TEST(Life, EachStepWearsAtMostTheWearStep) {
+  const Case c = TangentCase(2.0);
+  const LifeResult r = RunLife(c, ShortLife(c, 1e-4));
+  ASSERT_TRUE(r.completed()) << r.reason;
+  const LifeSample& s = r.samples[0];
+  ASSERT_GE(s.steps.size(), 4u);
+  EXPECT_NEAR(DeepestStepWear(c, s, 1), 1e-4, 1e-6);
+  for (size_t n = 1; n < s.steps.size(); ++n) {
+    EXPECT_LE(DeepestStepWear(c, s, n), 1.01e-4) << "step " << n;
+    EXPECT_GT(DeepestStepWear(c, s, n), 0.0) << "step " << n;
+  }
 }
 
 // The volume taken off each wheel across the steps (the wear rates times the distance, as
@@ -259,6 +306,33 @@ TEST(Life, HalvingTheWearStepStaysWithinTheReportedError) {
   EXPECT_LT(b.error_m, a.error_m);
 }
 
+// A wheel that has reached its limit is held as it was at the step that crossed it (due for
+// re-profiling, it neither wears on nor sets the step), while the other wheels wear on.
+TEST(Life, AWheelAtItsLimitIsHeldWhileTheOthersWearOn) {
+  const Case c = TangentCase(2.0);
+  LifeSettings s = ShortLife(c, 1e-4);
+  s.target_distance_m = 30000e3;  // well past the right front wheel's limit
+  const LifeResult r = RunLife(c, s);
+  ASSERT_TRUE(r.completed()) << r.reason;
+  const LifeSample& life = r.samples[0];
+  const KmToLimit& rf = life.wheels[vehicle::kRightFront];
+  ASSERT_TRUE(rf.reached);
+  size_t at = 0;  // the step that crossed the limit
+  while (at < life.steps.size() && life.steps[at].distance_m < rf.distance_m) ++at;
+  ASSERT_LT(at + 2, life.steps.size()) << "too few steps after the limit";
+  for (size_t n = at + 1; n < life.steps.size(); ++n) {
+    EXPECT_EQ(life.steps[n].profiles[vehicle::kRightFront].z_m,
+              life.steps[at].profiles[vehicle::kRightFront].z_m)
+        << "step " << n;
+    EXPECT_EQ(life.steps[n].wheels[vehicle::kRightFront].volume_m3,
+              life.steps[at].wheels[vehicle::kRightFront].volume_m3);
+  }
+  for (const int w : {vehicle::kLeftFront, vehicle::kLeftRear, vehicle::kRightRear}) {
+    if (life.wheels[w].reached) continue;
+    EXPECT_GT(life.steps.back().wheels[w].volume_m3, life.steps[at].wheels[w].volume_m3) << w;
+  }
+}
+
 // No ridge narrower than the contact patch grows: the wear depth of every step's profile (the
 // profile less the new one, normal to the surface) curves along the surface no more than a
 // cosine dip of the smoothing's shortest wavelength (4 mm) as deep as the deepest wear,
@@ -275,15 +349,9 @@ TEST(Life, WornProfilesStaySmooth) {
   ASSERT_GE(steps.size(), 4u);
   for (size_t n = 1; n < steps.size(); ++n) {  // step 0 holds the new profile's own points
     for (const profile::Profile& p : steps[n].profiles) {
-      std::vector<double> d(p.y_m.size());
+      const std::vector<double> d = NormalWearDepth(c, p);
       double deepest = 0;
-      for (size_t i = 0; i < d.size(); ++i) {
-        // Normal to the surface, as the wear is removed (vertically it is 1/cos of the slope
-        // deeper on a flank).
-        const double slope = before.Slope(p.y_m[i]);
-        d[i] = (p.z_m[i] - before.Z(p.y_m[i])) / std::sqrt(1 + slope * slope);
-        deepest = std::max(deepest, d[i]);
-      }
+      for (const double x : d) deepest = std::max(deepest, x);
       if (!(deepest > 0)) continue;
       const double h = p.y_m[1] - p.y_m[0];
       const double k = 2 * std::numbers::pi / 4e-3;
