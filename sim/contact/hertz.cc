@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace wheelwear::contact {
 namespace {
@@ -64,7 +65,7 @@ double EffectiveModulus(double youngs_1_pa, double poisson_1, double youngs_2_pa
                 (1.0 - poisson_2 * poisson_2) / youngs_2_pa);
 }
 
-HertzShape CalcHertzShape(double curvature_ratio) {
+HertzShape SolveHertzShape(double curvature_ratio) {
   HertzShape shape;
   // Within 1e-9 of a circle the series of K - E loses its digits; the circle is exact there to
   // far better than any input.
@@ -100,6 +101,47 @@ HertzShape CalcHertzShape(double curvature_ratio) {
   shape.n = std::cbrt(2.0 * ee * g / kPi);
   shape.k_over_e = k / ee;
   return shape;
+}
+
+namespace {
+
+// SolveHertzShape at ln ratio = i h, i = 0 .. kShapeNodes. The shape is smooth (analytic) in
+// ln ratio, down to the circle at 0, so four-point Lagrange interpolation errs by about
+// 3/128 h^4 |f''''|: 1e-13 of g here (g'''' ~ (2/3)^4 g), well under 1e-12 for m, n and K/E.
+constexpr int kShapeNodes = 2048;
+constexpr double kShapeMaxLog = 12.0;
+constexpr double kShapeStep = kShapeMaxLog / kShapeNodes;
+
+struct ShapeTable {
+  std::vector<HertzShape> node;
+  ShapeTable() : node(kShapeNodes + 1) {
+    for (int i = 0; i <= kShapeNodes; ++i) {
+      node[static_cast<size_t>(i)] = SolveHertzShape(std::exp(i * kShapeStep));
+    }
+  }
+};
+
+}  // namespace
+
+HertzShape CalcHertzShape(double curvature_ratio) {
+  if (!(curvature_ratio > 1.0 + 1e-9)) return {};
+  const double t = std::log(curvature_ratio) / kShapeStep;
+  if (!(t < kShapeNodes - 1)) return SolveHertzShape(curvature_ratio);
+  static const ShapeTable table;
+  // Nodes i-1 .. i+2 around t (0 .. 3 in the first interval).
+  const int i = std::max(1, static_cast<int>(t));
+  const double u = t - i;  // in [-1, 1) at the first node, [0, 1) elsewhere
+  const double w[4] = {-u * (u - 1) * (u - 2) / 6, (u + 1) * (u - 1) * (u - 2) / 2,
+                       -(u + 1) * u * (u - 2) / 2, (u + 1) * u * (u - 1) / 6};
+  const HertzShape* p = &table.node[static_cast<size_t>(i - 1)];
+  HertzShape s{0, 0, 0, 0};
+  for (int k = 0; k < 4; ++k) {
+    s.g += w[k] * p[k].g;
+    s.m += w[k] * p[k].m;
+    s.n += w[k] * p[k].n;
+    s.k_over_e += w[k] * p[k].k_over_e;
+  }
+  return s;
 }
 
 HertzResult CalcHertzFromCurvatures(double curvature_a_per_m, double curvature_b_per_m,

@@ -64,7 +64,11 @@ struct HertzShape {
   double n = 1;
   double k_over_e = 1;  // K(e)/E(e)
 };
+// Interpolated (cubic, in ln ratio) from a table of SolveHertzShape built once per process, to
+// about 1e-12 relative, up to a ratio of e^12; solved beyond.
 HertzShape CalcHertzShape(double curvature_ratio);
+// Solved from Hertz's relation between the ratio and the elliptic integrals, to rounding.
+HertzShape SolveHertzShape(double curvature_ratio);
 
 // The complete elliptic integrals K(k) and E(k) of the first and second kinds, from the
 // complementary modulus k' = sqrt(1 - k^2) in (0, 1] (the arithmetic-geometric mean, Abramowitz

@@ -1,7 +1,9 @@
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -106,6 +108,28 @@ TEST(Hertz, LoadRelationHoldsFromOneTwentiethToTwenty) {
   }
   // a/b of 1/20 and of 20 are reached within that range.
   EXPECT_LT(CalcHertzShape(std::exp(7.0)).g, 1.0 / 20);
+}
+
+// The tabulated shape (CalcHertzShape) against the solved one at points between the table's
+// nodes, from nearly a circle to past the table's end (solved there): its interpolation is
+// within 1e-11 relative, far inside what the published table checks (about 1e-4). (Closer to
+// the circle than a ratio of 1 + 1e-4 the solution itself loses digits, K - E cancelling.)
+TEST(Hertz, TabulatedShapeEqualsTheSolvedOne) {
+  double worst = 0, at = 0;
+  for (double log_ratio = 1e-4; log_ratio < 13.0; log_ratio = log_ratio * 1.01 + 1.3e-3) {
+    const double ratio = std::exp(log_ratio);
+    const HertzShape t = CalcHertzShape(ratio);
+    const HertzShape s = SolveHertzShape(ratio);
+    for (const auto& [a, b] : {std::pair{t.g, s.g}, std::pair{t.m, s.m}, std::pair{t.n, s.n},
+                               std::pair{t.k_over_e, s.k_over_e}}) {
+      if (std::abs(a / b - 1) > worst) {
+        worst = std::abs(a / b - 1);
+        at = log_ratio;
+      }
+    }
+  }
+  EXPECT_LT(worst, 1e-11) << "at ln ratio " << at;
+  EXPECT_GT(CalcHertzShape(std::exp(13.0)).g, 0.0);
 }
 
 // Conformal or concave contact is a typed condition, never NaN (the thesis' program stopped here).
