@@ -54,9 +54,12 @@ void PatchPressure(const contact::FastsimInput& in, const contact::FastsimField&
   const size_t n = f.x_m.size();
   pressure->resize(n);
   double carried = 0;
+  // Reciprocals once: a division per cell was most of this loop's time.
+  const double inv_a = 1.0 / in.a_m;
+  const double inv_b = 1.0 / in.b_m;
   for (size_t k = 0; k < n; ++k) {
-    const double xa = f.x_m[k] / in.a_m;
-    const double yb = f.y_m[k] / in.b_m;
+    const double xa = f.x_m[k] * inv_a;
+    const double yb = f.y_m[k] * inv_b;
     const double q = 1.0 - xa * xa - yb * yb;
     (*pressure)[k] = q > 0 ? (parabolic ? q : std::sqrt(q)) : 0.0;
     carried += (*pressure)[k] * f.area_m2[k];
@@ -79,6 +82,9 @@ void StripVolumeRates(const WearLaw& law, const contact::FastsimInput& in,
   // The map's regions are read at the contact pressure, Hertz's, whatever pressure the traction
   // bound assumes (the parabolic one peaks 4/3 higher and would reach seizure too soon).
   const double hertz_peak = 3 * in.normal_force_n / (2 * std::numbers::pi * in.a_m * in.b_m);
+  const double inv_a = 1.0 / in.a_m;
+  const double inv_b = 1.0 / in.b_m;
+  const double inv_hardness = 1.0 / law.archard.hardness_pa;
   for (size_t j = 0; j < ny; ++j) {
     // (4.18): the strips carry K-hat, so that they add up to the global work (4.7).
     (*rates)[0][j] = per_joule * f.k_hat * f.strip_work_n[j];
@@ -95,15 +101,15 @@ void StripVolumeRates(const WearLaw& law, const contact::FastsimInput& in,
       // numbers: no overflow for hypot to guard against).
       const double slip = std::sqrt(sx * sx + sy * sy);
       if (slip > 0) {
-        const double xa = f.x_m[k] / in.a_m;
-        const double yb = f.y_m[k] / in.b_m;
+        const double xa = f.x_m[k] * inv_a;
+        const double yb = f.y_m[k] * inv_b;
         const double contact_pressure =
             contact_pressure_pa != nullptr
                 ? (*contact_pressure_pa)[k]
                 : hertz_peak * std::sqrt(std::max(0.0, 1 - xa * xa - yb * yb));
         const double k_a = ArchardCoefficient(law.archard, contact_pressure, slip * speed_m_per_s,
                                               in.friction_coefficient);
-        archard += k_a * pressure[k] * slip * area / law.archard.hardness_pa;
+        archard += k_a * pressure[k] * slip * area * inv_hardness;
       }
       // T gamma / A locally: the cell's frictional work per distance rolled over its area.
       const double t_gamma_n_per_mm2 = f.work_n[k] / area * 1e-6;
