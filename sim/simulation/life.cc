@@ -137,8 +137,8 @@ CaseResult MeanOfRuns(const std::vector<CaseResult>& runs, const std::vector<dou
 
 class SampleRun {
  public:
-  SampleRun(const Case& c, const LifeSettings& s, LifeSample* out)
-      : base_(c), s_(s), out_(out), law_(static_cast<size_t>(c.wear.driving)) {
+  SampleRun(const Case& c, const LifeSettings& s, int threads, LifeSample* out)
+      : base_(c), s_(s), out_(out), law_(static_cast<size_t>(c.wear.driving)), threads_(threads) {
     if (s.operating_cases.empty()) {
       runs_.push_back({"", c});
       share_.push_back(1.0);
@@ -230,16 +230,33 @@ class SampleRun {
  private:
   // Every operating case's run on `profiles`, as one (MeanOfRuns); the first that stops, as it
   // ended, its reason naming the case.
+  // The cases run side by side on threads_ threads; each run is its own and deterministic, so
+  // the results (and the runs counted: up to the first that stopped, in order) are the same
+  // whatever the threads.
   CaseResult Dynamics(const profile::Profile profiles[4]) {
-    std::vector<CaseResult> results;
-    for (const auto& [name, run] : runs_) {
-      Case k = run;
-      for (int w = 0; w < 4; ++w) k.start_wheels[w] = profiles[w];
+    std::vector<CaseResult> results(runs_.size());
+    std::atomic<size_t> next{0};
+    auto worker = [&] {
+      for (size_t i = next++; i < runs_.size(); i = next++) {
+        Case k = runs_[i].second;
+        for (int w = 0; w < 4; ++w) k.start_wheels[w] = profiles[w];
+        results[i] = RunCase(k);
+        // Alone, the cases after one that stopped are not run.
+        if (threads_ == 1 && !results[i].completed()) next = runs_.size();
+      }
+    };
+    std::vector<std::thread> pool;
+    const int threads = std::min<int>(threads_, static_cast<int>(runs_.size()));
+    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+    worker();
+    for (std::thread& t : pool) t.join();
+    for (size_t i = 0; i < results.size(); ++i) {
       ++out_->runs;
-      results.push_back(RunCase(k));
-      if (!results.back().completed()) {
-        CaseResult stopped = std::move(results.back());
-        if (runs_.size() > 1) stopped.reason = "operating case " + name + ": " + stopped.reason;
+      if (!results[i].completed()) {
+        CaseResult stopped = std::move(results[i]);
+        if (runs_.size() > 1) {
+          stopped.reason = "operating case " + runs_[i].first + ": " + stopped.reason;
+        }
         return stopped;
       }
     }
@@ -371,6 +388,7 @@ class SampleRun {
   const LifeSettings& s_;
   LifeSample* out_;
   size_t law_;
+  int threads_;  // for the operating cases of a step
 };
 
 }  // namespace
@@ -543,9 +561,12 @@ LifeResult RunLife(const Case& c, const LifeSettings& settings, const LifeStepCa
   std::atomic<size_t> next{0};
   std::atomic<bool> cancelled{false};
   std::mutex callback_mu;
+  const int threads = std::min(settings.threads, settings.samples);
+  // Threads the samples leave over go to each sample's operating cases.
+  const int case_threads = std::max(1, settings.threads / threads);
   auto worker = [&] {
     for (size_t i = next++; i < result.samples.size() && !cancelled; i = next++) {
-      SampleRun run(c, settings, &result.samples[i]);
+      SampleRun run(c, settings, case_threads, &result.samples[i]);
       const bool done = run.Run([&](const LifeStep& step) {
         if (!on_step) return !cancelled.load();
         const double fraction = step.distance_m / settings.target_distance_m;
@@ -555,7 +576,6 @@ LifeResult RunLife(const Case& c, const LifeSettings& settings, const LifeStepCa
       if (!done) cancelled = true;
     }
   };
-  const int threads = std::min(settings.threads, settings.samples);
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();

@@ -46,7 +46,9 @@ struct LifeSettings {
   std::uint64_t seed = 1;
   double friction_spread = 0.15;
   double wear_coefficient_log_sd = 0.3;
-  int threads = 1;  // samples run side by side
+  // Samples run side by side; with fewer samples than threads, each sample's operating cases
+  // run side by side on its share of them. The results do not depend on it.
+  int threads = 1;
   // Each step runs every operating case on the same profiles; each wheel's wear rate along its
   // profile is their share-weighted mean. Empty: the life's case alone.
   std::vector<OperatingCase> operating_cases;

@@ -12,39 +12,10 @@
 
 #include "sim/profile/builtin.h"
 #include "sim/profile/smooth.h"
+#include "tests/unit/life_cases.h"
 
 namespace wheelwear::simulation {
 namespace {
-
-Case TangentCase(double seconds) {
-  Case c;
-  c.wheel = *profile::BuiltinProfile("aar-1in20");
-  c.rail = *profile::BuiltinProfile("rail-132re");
-  c.vehicle.parameters = vehicle::EmptyHopperCar();
-  c.vehicle.speed_m_per_s = 20.1168;
-  c.alignment.fra_class = 5;
-  c.alignment.seed = 3;
-  c.dynamics.simulated_time_s = seconds;
-  c.dynamics_only = false;
-  for (auto& m : c.measures) m = profile::GaugeSettings(c.wheel, /*aar=*/true);
-  return c;
-}
-
-profile::WheelMeasures NewMeasures(const Case& c) {
-  profile::WheelMeasures m;
-  EXPECT_FALSE(profile::MeasureWheel(c.wheel, c.measures[0], &m, &c.wheel));
-  return m;
-}
-
-// A short life: the flange of this truck's hunting right front wheel thins 0.1 mm in about
-// 3000 km; the target stops it soon after.
-LifeSettings ShortLife(const Case& c, double wear_step_m) {
-  LifeSettings s;
-  s.limits.sd_min_m = NewMeasures(c).flange_thickness_m - 0.1e-3;
-  s.wear_step_m = wear_step_m;
-  s.target_distance_m = 4000e3;
-  return s;
-}
 
 // The wear depth of profile `p` (on the wear grid, as a life's worn profiles are) below the new
 // profile of case `c`, normal to the surface at each of its points: vertically it is 1/cos of
@@ -249,45 +220,6 @@ TEST(Life, RemovedVolumeEqualsComputedVolume) {
     ASSERT_GT(booked, 0.0) << w;
     EXPECT_NEAR(between / booked, 1.0, 0.01) << "wheel " << w;
   }
-}
-
-// The same case and seed give the same life, bit for bit, and the samples' side-by-side
-// threads do not change it.
-TEST(Life, DeterministicForASeedWhateverTheThreads) {
-  const Case c = TangentCase(1.0);
-  LifeSettings s = ShortLife(c, 2e-4);
-  s.target_distance_m = 1500e3;
-  s.samples = 3;
-  s.threads = 1;
-  const LifeResult a = RunLife(c, s);
-  s.threads = 2;
-  const LifeResult b = RunLife(c, s);
-  ASSERT_EQ(a.samples.size(), 3u);
-  for (size_t i = 0; i < a.samples.size(); ++i) {
-    EXPECT_EQ(a.samples[i].friction_factor, b.samples[i].friction_factor);
-    EXPECT_EQ(a.samples[i].wear_factor, b.samples[i].wear_factor);
-    ASSERT_EQ(a.samples[i].steps.size(), b.samples[i].steps.size());
-    for (size_t k = 0; k < a.samples[i].steps.size(); ++k) {
-      EXPECT_EQ(a.samples[i].steps[k].distance_m, b.samples[i].steps[k].distance_m);
-      EXPECT_EQ(a.samples[i].steps[k].profiles[1].z_m, b.samples[i].steps[k].profiles[1].z_m);
-    }
-  }
-  // With samples, every nominal step carries each measure's P10 and P90 over them; at distance
-  // 0 all samples have the new wheels, so the band is closed there.
-  for (const LifeStep& step : a.samples[0].steps) {
-    for (const LifeWheel& w : step.wheels) {
-      ASSERT_TRUE(w.p10 && w.p90 && w.measures);
-      EXPECT_LE(w.p10->flange_thickness_m, w.p90->flange_thickness_m);
-      EXPECT_LE(w.p10->hollow_m, w.p90->hollow_m);
-      if (step.distance_m == 0) {
-        EXPECT_EQ(w.p10->hollow_m, w.measures->hollow_m);
-      }
-    }
-  }
-  // Sample 0 is the nominal case; the others drew their factors.
-  EXPECT_EQ(a.samples[0].friction_factor, 1.0);
-  EXPECT_NE(a.samples[1].friction_factor, 1.0);
-  EXPECT_NE(a.samples[2].wear_factor, 1.0);
 }
 
 // Halving the wear step moves the distance to the limit by less than the error the coarser
