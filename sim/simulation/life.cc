@@ -229,10 +229,9 @@ class SampleRun {
 
  private:
   // Every operating case's run on `profiles`, as one (MeanOfRuns); the first that stops, as it
-  // ended, its reason naming the case.
-  // The cases run side by side on threads_ threads; each run is its own and deterministic, so
-  // the results (and the runs counted: up to the first that stopped, in order) are the same
-  // whatever the threads.
+  // ended, its reason naming the case. The cases run side by side on threads_ threads; each run
+  // is its own and deterministic, so the results (and the runs counted: up to the first that
+  // stopped, in order) are the same whatever the threads.
   CaseResult Dynamics(const profile::Profile profiles[4]) {
     std::vector<CaseResult> results(runs_.size());
     std::atomic<size_t> next{0};
