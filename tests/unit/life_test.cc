@@ -176,13 +176,22 @@ TEST(Life, AMixWearsAtItsSharesMeanRate) {
   EXPECT_NEAR(DeepestStepWear(a, mix.samples[0], 1), 1e-4, 1e-6);
 }
 
+// The short life at 0.1 mm steps that several tests read, run once.
+const LifeResult& ShortTangentLife() {
+  static const LifeResult life = [] {
+    const Case c = TangentCase(2.0);
+    return RunLife(c, ShortLife(c, 1e-4));
+  }();
+  return life;
+}
+
 // The wear step bounds what a step takes off any wheel, measured from the profiles themselves
 // (the depth an update applies, after its smoothing), and the first step reaches it: the
 // step's length follows from the smoothed depth, not from the unsmoothed peak of a patch that
 // dwells in one place.
 TEST(Life, EachStepWearsAtMostTheWearStep) {
   const Case c = TangentCase(2.0);
-  const LifeResult r = RunLife(c, ShortLife(c, 1e-4));
+  const LifeResult& r = ShortTangentLife();
   ASSERT_TRUE(r.completed()) << r.reason;
   const LifeSample& s = r.samples[0];
   ASSERT_GE(s.steps.size(), 4u);
@@ -198,7 +207,7 @@ TEST(Life, EachStepWearsAtMostTheWearStep) {
 // circumference (2 pi r dz dy): the updates neither lose nor make material.
 TEST(Life, RemovedVolumeEqualsComputedVolume) {
   const Case c = TangentCase(2.0);
-  const LifeResult r = RunLife(c, ShortLife(c, 1e-4));
+  const LifeResult& r = ShortTangentLife();
   ASSERT_TRUE(r.completed()) << r.reason;
   const LifeSample& s = r.samples[0];
   ASSERT_GE(s.steps.size(), 4u);
@@ -227,7 +236,7 @@ TEST(Life, RemovedVolumeEqualsComputedVolume) {
 // (Euler's steps are first order).
 TEST(Life, HalvingTheWearStepStaysWithinTheReportedError) {
   const Case c = TangentCase(2.0);
-  const LifeResult coarse = RunLife(c, ShortLife(c, 1e-4));
+  const LifeResult& coarse = ShortTangentLife();
   const LifeResult fine = RunLife(c, ShortLife(c, 5e-5));
   const KmToLimit& a = coarse.samples[0].wheels[vehicle::kRightFront];
   const KmToLimit& b = fine.samples[0].wheels[vehicle::kRightFront];
@@ -271,7 +280,7 @@ TEST(Life, AWheelAtItsLimitIsHeldWhileTheOthersWearOn) {
 // (2 pi / 4 mm)^2 depth / 2.
 TEST(Life, WornProfilesStaySmooth) {
   const Case c = TangentCase(2.0);
-  const LifeResult r = RunLife(c, ShortLife(c, 1e-4));
+  const LifeResult& r = ShortTangentLife();
   // The new profile on the wear grid, unsmoothed, as the worn ones are carried.
   profile::SmoothingOptions resample = c.geometry.smoothing;
   resample.cutoff_wavelength_m = 0;
