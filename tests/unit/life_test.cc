@@ -17,13 +17,19 @@
 namespace wheelwear::simulation {
 namespace {
 
+// Profile `p` on the wear grid, unsmoothed (resampled only), as a life carries its worn
+// profiles.
+profile::SmoothProfile OnWearGrid(const Case& c, const profile::Profile& p) {
+  profile::SmoothingOptions resample = c.geometry.smoothing;
+  resample.cutoff_wavelength_m = 0;
+  return profile::SmoothProfile(p, resample);
+}
+
 // The wear depth of profile `p` (on the wear grid, as a life's worn profiles are) below the new
 // profile of case `c`, normal to the surface at each of its points: vertically it is 1/cos of
 // the slope deeper on a flank.
 std::vector<double> NormalWearDepth(const Case& c, const profile::Profile& p) {
-  profile::SmoothingOptions resample = c.geometry.smoothing;
-  resample.cutoff_wavelength_m = 0;  // the new profile on the wear grid, unsmoothed
-  const profile::SmoothProfile before(c.wheel, resample);
+  const profile::SmoothProfile before = OnWearGrid(c, c.wheel);
   std::vector<double> d(p.y_m.size());
   for (size_t i = 0; i < d.size(); ++i) {
     const double slope = before.Slope(p.y_m[i]);
@@ -36,13 +42,11 @@ std::vector<double> NormalWearDepth(const Case& c, const profile::Profile& p) {
 // profile against step n - 1's (step 0 holds the new profile's own points, so step 1 is
 // measured from the new profile), normal to the surface worn, as the contact sees it (smoothed).
 double DeepestStepWear(const Case& c, const LifeSample& s, size_t n) {
-  profile::SmoothingOptions resample = c.geometry.smoothing;
-  resample.cutoff_wavelength_m = 0;
   double deepest = 0;
   for (int w = 0; w < 4; ++w) {
     const profile::Profile& was = n > 1 ? s.steps[n - 1].profiles[w] : c.wheel;
     const profile::SmoothProfile surface(was, c.geometry.smoothing);
-    const profile::SmoothProfile before(was, resample);
+    const profile::SmoothProfile before = OnWearGrid(c, was);
     const profile::Profile& now = s.steps[n].profiles[w];
     for (size_t i = 0; i < now.y_m.size(); ++i) {
       const double slope = surface.Slope(now.y_m[i]);
@@ -213,9 +217,7 @@ TEST(Life, RemovedVolumeEqualsComputedVolume) {
   ASSERT_GE(s.steps.size(), 4u);
   for (int w = 0; w < 4; ++w) {
     const profile::Profile& last = s.steps.back().profiles[w];
-    profile::SmoothingOptions resample = c.geometry.smoothing;
-    resample.cutoff_wavelength_m = 0;  // the new profile on the wear grid, as worn ones are
-    const profile::SmoothProfile before(c.wheel, resample);
+    const profile::SmoothProfile before = OnWearGrid(c, c.wheel);
     const double r0 = NominalRadiusM(c, w);
     const double z_taping = before.Z(0.0);
     double between = 0;
@@ -281,10 +283,7 @@ TEST(Life, AWheelAtItsLimitIsHeldWhileTheOthersWearOn) {
 TEST(Life, WornProfilesStaySmooth) {
   const Case c = TangentCase(2.0);
   const LifeResult& r = ShortTangentLife();
-  // The new profile on the wear grid, unsmoothed, as the worn ones are carried.
-  profile::SmoothingOptions resample = c.geometry.smoothing;
-  resample.cutoff_wavelength_m = 0;
-  const profile::SmoothProfile before(c.wheel, resample);
+  const profile::SmoothProfile before = OnWearGrid(c, c.wheel);
   double worst = 0;
   const auto& steps = r.samples[0].steps;
   ASSERT_GE(steps.size(), 4u);
