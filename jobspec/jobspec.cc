@@ -722,22 +722,7 @@ wheelwear::v1::LifeResult ToLifeResult(const simulation::LifeResult& r) {
   out.set_runs(runs);
   if (r.samples.empty()) return out;
   const simulation::LifeSample& nominal = r.samples[0];
-  for (const simulation::LifeStep& step : nominal.steps) {
-    auto* x = out.add_steps();
-    x->set_distance_km(step.distance_m / 1e3);
-    x->set_wear_step_m(step.wear_step_m);
-    x->set_error_estimate_m(step.error_estimate_m);
-    for (int w = 0; w < 4; ++w) {
-      auto* lw = x->add_wheels();
-      lw->set_wheel(static_cast<wheelwear::v1::Wheel>(w + 1));
-      if (step.wheels[w].measures)
-        MeasuresToProto(*step.wheels[w].measures, lw->mutable_measures());
-      lw->set_volume_m3(step.wheels[w].volume_m3);
-      if (step.wheels[w].p10) MeasuresToProto(*step.wheels[w].p10, lw->mutable_p10_measures());
-      if (step.wheels[w].p90) MeasuresToProto(*step.wheels[w].p90, lw->mutable_p90_measures());
-      for (const double v : step.wheels[w].volume_mm3_per_km) lw->add_volume_mm3_per_km(v);
-    }
-  }
+  for (const simulation::LifeStep& step : nominal.steps) *out.add_steps() = ToLifeStep(step);
   for (int w = 0; w < 4; ++w) {
     auto* k = out.add_km_to_limit();
     k->set_wheel(static_cast<wheelwear::v1::Wheel>(w + 1));
@@ -760,28 +745,47 @@ wheelwear::v1::Result ToResult(const simulation::LifeResult& r) {
   return out;
 }
 
+wheelwear::v1::LifeStep ToLifeStep(const simulation::LifeStep& step) {
+  wheelwear::v1::LifeStep x;
+  x.set_distance_km(step.distance_m / 1e3);
+  x.set_wear_step_m(step.wear_step_m);
+  x.set_error_estimate_m(step.error_estimate_m);
+  for (int w = 0; w < 4; ++w) {
+    auto* lw = x.add_wheels();
+    lw->set_wheel(static_cast<wheelwear::v1::Wheel>(w + 1));
+    if (step.wheels[w].measures) MeasuresToProto(*step.wheels[w].measures, lw->mutable_measures());
+    lw->set_volume_m3(step.wheels[w].volume_m3);
+    if (step.wheels[w].p10) MeasuresToProto(*step.wheels[w].p10, lw->mutable_p10_measures());
+    if (step.wheels[w].p90) MeasuresToProto(*step.wheels[w].p90, lw->mutable_p90_measures());
+    for (const double v : step.wheels[w].volume_mm3_per_km) lw->add_volume_mm3_per_km(v);
+  }
+  return x;
+}
+
+simulation::LifeStep LifeStepFromProto(const wheelwear::v1::LifeStep& x) {
+  simulation::LifeStep step;
+  step.distance_m = x.distance_km() * 1e3;
+  step.wear_step_m = x.wear_step_m();
+  step.error_estimate_m = x.error_estimate_m();
+  for (const auto& lw : x.wheels()) {
+    const int w = static_cast<int>(lw.wheel()) - 1;
+    if (w < 0 || w > 3) continue;
+    if (lw.has_measures()) step.wheels[w].measures = MeasuresFromProto(lw.measures());
+    if (lw.has_p10_measures()) step.wheels[w].p10 = MeasuresFromProto(lw.p10_measures());
+    if (lw.has_p90_measures()) step.wheels[w].p90 = MeasuresFromProto(lw.p90_measures());
+    step.wheels[w].volume_m3 = lw.volume_m3();
+    for (int k = 0; k < lw.volume_mm3_per_km_size() && k < wear::kWearLawCount; ++k) {
+      step.wheels[w].volume_mm3_per_km[k] = lw.volume_mm3_per_km(k);
+    }
+  }
+  return step;
+}
+
 simulation::LifeResult LifeFromProto(const wheelwear::v1::LifeResult& r) {
   simulation::LifeResult out;
   out.samples.resize(1);
   simulation::LifeSample& nominal = out.samples[0];
-  for (const auto& x : r.steps()) {
-    simulation::LifeStep step;
-    step.distance_m = x.distance_km() * 1e3;
-    step.wear_step_m = x.wear_step_m();
-    step.error_estimate_m = x.error_estimate_m();
-    for (const auto& lw : x.wheels()) {
-      const int w = static_cast<int>(lw.wheel()) - 1;
-      if (w < 0 || w > 3) continue;
-      if (lw.has_measures()) step.wheels[w].measures = MeasuresFromProto(lw.measures());
-      if (lw.has_p10_measures()) step.wheels[w].p10 = MeasuresFromProto(lw.p10_measures());
-      if (lw.has_p90_measures()) step.wheels[w].p90 = MeasuresFromProto(lw.p90_measures());
-      step.wheels[w].volume_m3 = lw.volume_m3();
-      for (int k = 0; k < lw.volume_mm3_per_km_size() && k < wear::kWearLawCount; ++k) {
-        step.wheels[w].volume_mm3_per_km[k] = lw.volume_mm3_per_km(k);
-      }
-    }
-    nominal.steps.push_back(std::move(step));
-  }
+  for (const auto& x : r.steps()) nominal.steps.push_back(LifeStepFromProto(x));
   for (const auto& k : r.km_to_limit()) {
     const int w = static_cast<int>(k.wheel()) - 1;
     if (w < 0 || w > 3) continue;

@@ -98,5 +98,8 @@ wheelwear::v1::Result ToResult(const simulation::LifeResult& r);
 // And back, as far as the API keeps it: the nominal sample's steps (without their profiles,
 // which the wear history holds) and each wheel's km to its limit.
 simulation::LifeResult LifeFromProto(const wheelwear::v1::LifeResult& r);
+// One step of a life as the API has it (without its profiles; its distance in km), and back.
+wheelwear::v1::LifeStep ToLifeStep(const simulation::LifeStep& step);
+simulation::LifeStep LifeStepFromProto(const wheelwear::v1::LifeStep& step);
 
 }  // namespace wheelwear::jobspec

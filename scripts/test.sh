@@ -55,7 +55,8 @@ if [ "$fuzz" = ON ]; then
 fi
 if [ "$tsan" = ON ]; then
   targets=(storage_database_test storage_stores_test storage_crash_test storage_writer_test
-           event_hub_test server_pieces_test job_manager_test server_auth_test life_threads_test)
+           event_hub_test server_pieces_test job_manager_test server_auth_test life_threads_test
+           life_checkpoint_test)
   cmake --build "$build_dir" -j 2 --target "${targets[@]}"
   TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
     ctest --test-dir "$build_dir" --output-on-failure -j 2 --timeout 600 -L threads --no-tests=error

@@ -38,7 +38,7 @@ struct LocalRun {
   // run_index of the last event already stored: a replay after a crash makes them again and
   // they are not stored twice.
   std::uint64_t stored = 0;
-  std::optional<simulation::Checkpoint> resume;  // a replay's checkpoint, when it has one
+  std::optional<EngineState> resume;  // a replay's checkpoint, when it has one
   std::uint64_t resume_run_index = 0;
   std::uint64_t interrupts = 0;  // the lifecycle's count of interruptions the run has seen
   bool shutting_down = false;    // the daemon is stopping: the run checkpoints and stops

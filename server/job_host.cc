@@ -1,5 +1,3 @@
-#include <cstdio>
-
 #include <spdlog/spdlog.h>
 
 #include "jobspec/jobspec.h"
@@ -71,16 +69,12 @@ std::optional<LocalRun> JobManager::BeginLocalRun(const std::string& id) {
   std::string how;
   if (replay) {
     v1::EngineCheckpoint cp;
-    simulation::Checkpoint parsed;
+    EngineState parsed;
     if (StoredCheckpoint(id, &cp) && CheckpointFromProto(cp, run.c, &parsed)) {
       run.resume = std::move(parsed);
       run.resume_run_index = cp.run_index();
-      char text[160];
-      std::snprintf(text, sizeof text,
-                    "resumed after the daemon stopped: going on from its checkpoint at t = "
-                    "%.3f s",
-                    cp.simulated_time_s());
-      how = text;
+      how = "resumed after the daemon stopped: going on from its checkpoint at " +
+            CheckpointPlace(cp);
     } else {
       how =
           "resumed after the daemon stopped: replaying the run from its start, skipping its "

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <optional>
 
 #include "jobspec/jobspec.h"
 #include "sim/simulation/life.h"
@@ -74,8 +76,10 @@ v1::EngineCheckpoint CheckpointToProto(const simulation::Checkpoint& cp) {
   return p;
 }
 
-bool CheckpointFromProto(const v1::EngineCheckpoint& p, const simulation::Case& c,
-                         simulation::Checkpoint* cp) {
+namespace {
+
+bool RunCheckpointFromProto(const v1::EngineCheckpoint& p, const simulation::Case& c,
+                            simulation::Checkpoint* cp) {
   vehicle::DynamicsRun::Saved& d = cp->dynamics;
   if (p.x_size() != static_cast<int>(d.x.size())) return false;
   std::copy(p.x().begin(), p.x().end(), d.x.begin());
@@ -139,6 +143,113 @@ bool CheckpointFromProto(const v1::EngineCheckpoint& p, const simulation::Case& 
   return true;
 }
 
+// A life's checkpoint for `c`: false when it is not of its samples, or a sample that goes on
+// lacks its last step's profiles.
+bool LifeCheckpointFromProto(const v1::LifeCheckpoint& p, const simulation::Case& c,
+                             simulation::LifeCheckpoint* cp) {
+  if (p.samples_size() != c.life->samples) return false;
+  cp->samples.assign(static_cast<size_t>(p.samples_size()), std::nullopt);
+  for (int i = 0; i < p.samples_size(); ++i) {
+    const v1::LifeCheckpoint::Sample& ps = p.samples(i);
+    if (!ps.begun()) continue;
+    if (ps.limits_size() != 4 || ps.global_error_m_size() != 4) return false;
+    if (!ps.ended() && ps.steps_size() == 0) return false;
+    simulation::LifeSampleState& s = cp->samples[static_cast<size_t>(i)].emplace();
+    s.ended = ps.ended();
+    s.next_wear_step_m = ps.next_wear_step_m();
+    simulation::LifeSample& k = s.sample;
+    k.outcome = ps.stopped() ? simulation::Outcome::kStopped : simulation::Outcome::kCompleted;
+    k.reason = ps.reason();
+    k.friction_factor = ps.friction_factor();
+    k.wear_factor = ps.wear_factor();
+    k.runs = static_cast<int>(ps.runs());
+    for (const v1::LifeCheckpoint::Step& x : ps.steps()) {
+      simulation::LifeStep& step = k.steps.emplace_back(jobspec::LifeStepFromProto(x.step()));
+      step.distance_m = x.distance_m();
+      if (x.profiles_size() == 0) continue;
+      if (x.profiles_size() != 4) return false;
+      for (int w = 0; w < 4; ++w) {
+        profile::Profile& q = step.profiles[w];
+        q = simulation::NewWheel(c, w);
+        q.name = simulation::LifeProfileName(w, step.distance_m);
+        q.y_m = Vec(x.profiles(w).y_m());
+        q.z_m = Vec(x.profiles(w).z_m());
+        if (q.y_m.size() != q.z_m.size() || q.y_m.size() < profile::kMinPoints) return false;
+      }
+    }
+    if (!s.ended && k.steps.back().profiles[0].y_m.empty()) return false;
+    for (int w = 0; w < 4; ++w) {
+      const v1::LifeCheckpoint::Limit& l = ps.limits(w);
+      k.wheels[w] = {l.reached(), l.distance_m(), l.error_m(), l.governing()};
+      s.global_error_m[w] = Vec(ps.global_error_m(w).values());
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+v1::EngineCheckpoint CheckpointToProto(const simulation::LifeCheckpoint& cp) {
+  v1::EngineCheckpoint p;
+  v1::LifeCheckpoint* life = p.mutable_life();
+  for (const std::optional<simulation::LifeSampleState>& s : cp.samples) {
+    v1::LifeCheckpoint::Sample* ps = life->add_samples();
+    if (!s) continue;
+    ps->set_begun(true);
+    ps->set_ended(s->ended);
+    ps->set_next_wear_step_m(s->next_wear_step_m);
+    const simulation::LifeSample& k = s->sample;
+    ps->set_stopped(!k.completed());
+    ps->set_reason(k.reason);
+    ps->set_friction_factor(k.friction_factor);
+    ps->set_wear_factor(k.wear_factor);
+    ps->set_runs(static_cast<std::uint32_t>(k.runs));
+    for (const simulation::LifeStep& step : k.steps) {
+      v1::LifeCheckpoint::Step* x = ps->add_steps();
+      *x->mutable_step() = jobspec::ToLifeStep(step);
+      x->set_distance_m(step.distance_m);
+      if (step.profiles[0].y_m.empty()) continue;
+      for (const profile::Profile& q : step.profiles) {
+        auto* points = x->add_profiles();
+        Set(points->mutable_y_m(), q.y_m);
+        Set(points->mutable_z_m(), q.z_m);
+      }
+    }
+    for (int w = 0; w < 4; ++w) {
+      v1::LifeCheckpoint::Limit* l = ps->add_limits();
+      l->set_reached(k.wheels[w].reached);
+      l->set_distance_m(k.wheels[w].distance_m);
+      l->set_error_m(k.wheels[w].error_m);
+      l->set_governing(k.wheels[w].governing);
+      Set(ps->add_global_error_m()->mutable_values(), s->global_error_m[w]);
+    }
+  }
+  if (!cp.samples.empty() && cp.samples[0] && !cp.samples[0]->sample.steps.empty()) {
+    p.set_distance_m(cp.samples[0]->sample.steps.back().distance_m);
+  }
+  return p;
+}
+
+bool CheckpointFromProto(const v1::EngineCheckpoint& p, const simulation::Case& c,
+                         EngineState* state) {
+  // A life's checkpoint fits a life case only, and a run's a case's run.
+  if (p.has_life() != c.life.has_value()) return false;
+  if (c.life) {
+    return LifeCheckpointFromProto(p.life(), c, &state->emplace<simulation::LifeCheckpoint>());
+  }
+  return RunCheckpointFromProto(p, c, &state->emplace<simulation::Checkpoint>());
+}
+
+std::string CheckpointPlace(const v1::EngineCheckpoint& p) {
+  char text[64];
+  if (p.has_life()) {
+    std::snprintf(text, sizeof text, "%.0f km", p.distance_m() / 1e3);
+  } else {
+    std::snprintf(text, sizeof text, "t = %.3f s", p.simulated_time_s());
+  }
+  return text;
+}
+
 std::function<bool()> CheckpointEvery(std::chrono::milliseconds interval, const bool* force) {
   return [interval, force, last = std::chrono::steady_clock::now()]() mutable {
     const auto now = std::chrono::steady_clock::now();
@@ -193,8 +304,9 @@ void EndEvents(v1::Result result, JobRunOutcome* out) {
 
 // A life case: one progress event and four snapshots per step of the nominal sample (only its,
 // so that a run again after a crash makes the same events in the same places), then the result.
-// No checkpoints: resumed, it runs again from the start, deterministically.
-JobRunOutcome RunLifeJob(const simulation::Case& c, const JobEventSink& run_sink) {
+// Its checkpoints hold every sample's state (simulation::LifeCheckpoint), taken after a step.
+JobRunOutcome RunLifeJob(const simulation::Case& c, const JobEventSink& run_sink,
+                         const JobCheckpoints& checkpoints) {
   const auto start = std::chrono::steady_clock::now();
   std::uint64_t run_index = 0;
   bool stopped_by_sink = false;
@@ -203,8 +315,26 @@ JobRunOutcome RunLifeJob(const simulation::Case& c, const JobEventSink& run_sink
     if (!run_sink(std::move(e))) stopped_by_sink = true;
   };
   std::uint32_t steps = 0;
+  simulation::LifeCheckpointing engine;
+  if (checkpoints.resume != nullptr) {
+    engine.resume = std::get_if<simulation::LifeCheckpoint>(checkpoints.resume);
+    if (engine.resume != nullptr) {
+      run_index = checkpoints.resume_run_index;
+      const std::optional<simulation::LifeSampleState>& nominal = engine.resume->samples[0];
+      steps = nominal ? static_cast<std::uint32_t>(nominal->sample.steps.size()) : 0;
+    }
+  }
+  if (checkpoints.due && checkpoints.save) {
+    engine.due = checkpoints.due;
+    engine.save = [&](const simulation::LifeCheckpoint& cp) {
+      v1::EngineCheckpoint p = CheckpointToProto(cp);
+      p.set_run_index(run_index);
+      checkpoints.save(std::move(p));
+    };
+  }
   const simulation::LifeResult life = simulation::RunLife(
-      c, *c.life, [&](int sample, const simulation::LifeStep& step, double fraction) {
+      c, *c.life,
+      [&](int sample, const simulation::LifeStep& step, double fraction) {
         if (sample != 0) return !stopped_by_sink;
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -232,7 +362,8 @@ JobRunOutcome RunLifeJob(const simulation::Case& c, const JobEventSink& run_sink
         }
         ++steps;
         return !stopped_by_sink;
-      });
+      },
+      engine);
   JobRunOutcome out;
   out.cancelled = stopped_by_sink || life.reason == "cancelled";
   EndEvents(jobspec::ToResult(life), &out);
@@ -243,7 +374,7 @@ JobRunOutcome RunLifeJob(const simulation::Case& c, const JobEventSink& run_sink
 
 JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& run_sink,
                      const JobCheckpoints& checkpoints) {
-  if (c.life) return RunLifeJob(c, run_sink);
+  if (c.life) return RunLifeJob(c, run_sink, checkpoints);
   const auto start = std::chrono::steady_clock::now();
   std::uint64_t run_index = 0;
   auto sink = [&](v1::JobEvent e) {
@@ -285,7 +416,10 @@ JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& run_sink,
     if (!sink(std::move(e))) stopped_by_sink = true;
   };
   simulation::Checkpointing engine;
-  if (const simulation::Checkpoint* resume = checkpoints.resume; resume != nullptr) {
+  const simulation::Checkpoint* resume =
+      checkpoints.resume != nullptr ? std::get_if<simulation::Checkpoint>(checkpoints.resume)
+                                    : nullptr;
+  if (resume != nullptr) {
     engine.resume = resume;
     run_index = checkpoints.resume_run_index;
     reported_t = resume->dynamics.summary.simulated_time_s;

@@ -6,8 +6,11 @@
 
 #include <chrono>
 #include <functional>
+#include <string>
+#include <variant>
 #include <vector>
 
+#include "sim/simulation/life.h"
 #include "sim/simulation/simulation.h"
 #include "wheelwear/v1/job.pb.h"
 
@@ -28,14 +31,17 @@ struct JobRunOutcome {
   std::vector<wheelwear::v1::JobEvent> final_events;
 };
 
-// Checkpoints of a run: `due` is asked after each progress report (also after the one the sink
-// refused, which stops the run), `save` gets the state with the run_index of the last event
-// before it; `resume` goes on from a stored one (read by CheckpointFromProto), whose last event
-// before it was `resume_run_index`.
+// A stored checkpoint read back for its case: a run's engine state, or a life's.
+using EngineState = std::variant<simulation::Checkpoint, simulation::LifeCheckpoint>;
+
+// Checkpoints of a run: `due` is asked after each progress report (a life's: after each step;
+// also after the one the sink refused, which stops the run), `save` gets the state with the
+// run_index of the last event before it; `resume` goes on from a stored one (read by
+// CheckpointFromProto), whose last event before it was `resume_run_index`.
 struct JobCheckpoints {
   std::function<bool()> due;
   std::function<void(wheelwear::v1::EngineCheckpoint)> save;
-  const simulation::Checkpoint* resume = nullptr;
+  const EngineState* resume = nullptr;
   std::uint64_t resume_run_index = 0;
 };
 
@@ -50,8 +56,12 @@ JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& sink,
 // The engine's checkpoint as stored, and back (for the case it was taken of; false when it does
 // not fit that case).
 wheelwear::v1::EngineCheckpoint CheckpointToProto(const simulation::Checkpoint& cp);
+wheelwear::v1::EngineCheckpoint CheckpointToProto(const simulation::LifeCheckpoint& cp);
 bool CheckpointFromProto(const wheelwear::v1::EngineCheckpoint& proto, const simulation::Case& c,
-                         simulation::Checkpoint* cp);
+                         EngineState* state);
+// Where a stored checkpoint is, for the log and the job's state reason: "t = 1.500 s", or a
+// life's "1234 km".
+std::string CheckpointPlace(const wheelwear::v1::EngineCheckpoint& proto);
 
 // The job state a final event list ends in.
 wheelwear::v1::JobState FinalState(const JobRunOutcome& outcome);

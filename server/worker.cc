@@ -147,12 +147,12 @@ int RunWorker(const WorkerOptions& options) {
   // on from the last checkpoint that worker reported when there is one for this case.
   const std::uint64_t stored = start.skip_events();
   JobCheckpoints checkpoints;
-  simulation::Checkpoint resume;
+  EngineState resume;
   if (start.has_checkpoint() && CheckpointFromProto(start.checkpoint(), c, &resume)) {
     checkpoints.resume = &resume;
     checkpoints.resume_run_index = start.checkpoint().run_index();
-    spdlog::info("job {}: going on from its checkpoint at t = {:.3f} s", options.job_id,
-                 start.checkpoint().simulated_time_s());
+    spdlog::info("job {}: going on from its checkpoint at {}", options.job_id,
+                 CheckpointPlace(start.checkpoint()));
   } else if (stored > 0) {
     spdlog::info("job {}: replaying {} stored events", options.job_id, stored);
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <mutex>
 #include <numbers>
@@ -158,8 +159,8 @@ class SampleRun {
     for (int w = 0; w < 4; ++w) grids_.emplace_back(NewWheel(c, w), c.geometry.smoothing);
   }
 
-  // Returns false when cancelled.
-  bool Run(const std::function<bool(const LifeStep&)>& on_step) {
+  // Returns false when cancelled. From `resume`, goes on after its last step.
+  bool Run(const std::function<bool(const LifeStep&)>& on_step, const LifeSampleState* resume) {
     const double h_max = s_.wear_step_m;
     const double h_min = s_.min_wear_step_m > 0 ? s_.min_wear_step_m : h_max / 8;
     const double tol = s_.tolerance_m > 0 ? s_.tolerance_m : h_max / 5;
@@ -167,15 +168,35 @@ class SampleRun {
     for (int w = 0; w < 4; ++w) {
       profiles[w] = base_.start_wheels[w].y_m.empty() ? NewWheel(base_, w) : base_.start_wheels[w];
     }
-    CaseResult cur = Dynamics(profiles);
-    if (!Completed(cur)) return true;
-    Rates cur_rates = AppliedRates(cur, profiles);
     double removed[4] = {0, 0, 0, 0};
-    Record(0, 0, 0, profiles, removed, cur);
-    if (on_step && !on_step(out_->steps.back())) return false;
     double distance = 0;
-    double h = h_max;
-    std::vector<double> global_error[4];
+    h_ = h_max;
+    CaseResult cur;
+    if (resume != nullptr) {
+      *out_ = resume->sample;
+      const LifeStep& last = out_->steps.back();
+      for (int w = 0; w < 4; ++w) {
+        profiles[w].y_m = last.profiles[w].y_m;  // named as the start profile
+        profiles[w].z_m = last.profiles[w].z_m;
+        removed[w] = last.wheels[w].volume_m3;
+        global_error_[w] = resume->global_error_m[w];
+      }
+      distance = last.distance_m;
+      h_ = resume->next_wear_step_m;
+      // The run the last step ended with, again: the same, and counted once.
+      const int runs = out_->runs;
+      cur = Dynamics(profiles);
+      out_->runs = runs;
+      if (!Completed(cur)) return true;
+    } else {
+      cur = Dynamics(profiles);
+      if (!Completed(cur)) return true;
+    }
+    Rates cur_rates = AppliedRates(cur, profiles);
+    if (resume == nullptr) {
+      Record(0, 0, 0, profiles, removed, cur);
+      if (on_step && !on_step(out_->steps.back())) return false;
+    }
     while (distance < s_.target_distance_m * (1 - 1e-12) &&
            static_cast<int>(out_->steps.size()) <= s_.max_steps && !AllReached()) {
       DropHeld(&cur_rates);  // wheels that reached their limit in the last step
@@ -184,7 +205,7 @@ class SampleRun {
         Stop("no wear: the driving law removes nothing on this case");
         return true;
       }
-      const double ds = std::min(h / rate, s_.target_distance_m - distance);
+      const double ds = std::min(h_ / rate, s_.target_distance_m - distance);
       profile::Profile next[4];
       double step_volume[4] = {0, 0, 0, 0};
       for (int w = 0; w < 4; ++w) {
@@ -198,8 +219,8 @@ class SampleRun {
       Rates after_rates = AppliedRates(after, next);
       // Heun: the trapezoidal step differs from Euler's by (r1 - r0) ds / 2.
       const double error = 0.5 * ds * MaxRateDifference(cur_rates, after_rates);
-      if (error > 2 * tol && h > h_min * (1 + 1e-9)) {
-        h = std::max(h_min, h * std::max(0.25, 0.9 * std::sqrt(tol / error)));
+      if (error > 2 * tol && h_ > h_min * (1 + 1e-9)) {
+        h_ = std::max(h_min, h_ * std::max(0.25, 0.9 * std::sqrt(tol / error)));
         continue;  // taken again from the same profiles, smaller
       }
       distance += ds;
@@ -207,16 +228,16 @@ class SampleRun {
       for (int w = 0; w < 4; ++w) {
         profiles[w] = std::move(next[w]);
         removed[w] += step_volume[w];
-        AddCorrection(cur_rates.of[w], after_rates.of[w], ds, &global_error[w]);
-        for (const double e : global_error[w])
+        AddCorrection(cur_rates.of[w], after_rates.of[w], ds, &global_error_[w]);
+        for (const double e : global_error_[w])
           wheel_error[w] = std::max(wheel_error[w], std::abs(e));
       }
       Record(distance, rate * ds, error, profiles, removed, after);
       CheckLimits(ds, wheel_error);
       cur = std::move(after);
       cur_rates = std::move(after_rates);
-      h = std::clamp(h * std::min(2.0, 0.9 * std::sqrt(tol / std::max(error, 1e-300))), h_min,
-                     h_max);
+      h_ = std::clamp(h_ * std::min(2.0, 0.9 * std::sqrt(tol / std::max(error, 1e-300))), h_min,
+                      h_max);
       if (on_step && !on_step(out_->steps.back())) return false;
     }
     if (static_cast<int>(out_->steps.size()) > s_.max_steps && !AllReached() &&
@@ -379,6 +400,29 @@ class SampleRun {
     return true;
   }
 
+ public:
+  // Brings `s` up to this sample's last accepted step: the steps it lacks added (the one before
+  // them stripped of its profiles), the rest copied.
+  void SaveTo(std::optional<LifeSampleState>* s) const {
+    if (!*s) s->emplace();
+    LifeSample& k = (*s)->sample;
+    for (size_t n = k.steps.size(); n < out_->steps.size(); ++n) {
+      if (!k.steps.empty()) {
+        for (profile::Profile& p : k.steps.back().profiles) p.y_m = p.z_m = {};
+      }
+      k.steps.push_back(out_->steps[n]);
+    }
+    k.friction_factor = out_->friction_factor;
+    k.wear_factor = out_->wear_factor;
+    k.outcome = out_->outcome;
+    k.reason = out_->reason;
+    std::copy(std::begin(out_->wheels), std::end(out_->wheels), std::begin(k.wheels));
+    k.runs = out_->runs;
+    (*s)->next_wear_step_m = h_;
+    for (int w = 0; w < 4; ++w) (*s)->global_error_m[w] = global_error_[w];
+  }
+
+ private:
   const Case& base_;
   // The runs a step takes (the operating cases, or the case alone), with their shares.
   std::vector<std::pair<std::string, Case>> runs_;
@@ -388,6 +432,9 @@ class SampleRun {
   LifeSample* out_;
   size_t law_;
   int threads_;  // for the operating cases of a step
+  // The step control's wear step, and each wheel's global error: saved with a checkpoint.
+  double h_ = 0;
+  std::vector<double> global_error_[4];
 };
 
 }  // namespace
@@ -547,7 +594,8 @@ void AddBands(LifeResult* r) {
 
 }  // namespace
 
-LifeResult RunLife(const Case& c, const LifeSettings& settings, const LifeStepCallback& on_step) {
+LifeResult RunLife(const Case& c, const LifeSettings& settings, const LifeStepCallback& on_step,
+                   const LifeCheckpointing& checkpoints) {
   LifeResult result;
   result.samples.resize(static_cast<size_t>(settings.samples));
   // The factors are drawn in sample order before any runs, so that they do not depend on the
@@ -563,16 +611,41 @@ LifeResult RunLife(const Case& c, const LifeSettings& settings, const LifeStepCa
   const int threads = std::min(settings.threads, settings.samples);
   // Threads the samples leave over go to each sample's operating cases.
   const int case_threads = std::max(1, settings.threads / threads);
+  // Every sample's state as of its last step, when checkpoints are taken (under callback_mu).
+  LifeCheckpoint saved;
+  if (checkpoints.resume != nullptr) saved = *checkpoints.resume;
+  saved.samples.resize(result.samples.size());
+  const bool saving = static_cast<bool>(checkpoints.save);
   auto worker = [&] {
     for (size_t i = next++; i < result.samples.size() && !cancelled; i = next++) {
+      const std::optional<LifeSampleState>* from =
+          checkpoints.resume != nullptr ? &checkpoints.resume->samples[i] : nullptr;
+      if (from != nullptr && *from && (*from)->ended) {
+        result.samples[i] = (*from)->sample;
+        continue;
+      }
       SampleRun run(c, settings, case_threads, &result.samples[i]);
-      const bool done = run.Run([&](const LifeStep& step) {
-        if (!on_step) return !cancelled.load();
-        const double fraction = step.distance_m / settings.target_distance_m;
+      const bool done = run.Run(
+          [&](const LifeStep& step) {
+            if (!on_step && !saving) return !cancelled.load();
+            const std::lock_guard<std::mutex> lock(callback_mu);
+            const double fraction = step.distance_m / settings.target_distance_m;
+            const bool go = (!on_step || on_step(static_cast<int>(i), step, fraction));
+            // Also after a step the callback refused: a shutdown stops with a checkpoint.
+            if (saving) {
+              run.SaveTo(&saved.samples[i]);
+              if (checkpoints.due && checkpoints.due()) checkpoints.save(saved);
+            }
+            return go && !cancelled.load();
+          },
+          from != nullptr && *from ? &**from : nullptr);
+      if (!done) {
+        cancelled = true;
+      } else if (saving) {
         const std::lock_guard<std::mutex> lock(callback_mu);
-        return on_step(static_cast<int>(i), step, fraction) && !cancelled.load();
-      });
-      if (!done) cancelled = true;
+        run.SaveTo(&saved.samples[i]);
+        saved.samples[i]->ended = true;
+      }
     }
   };
   std::vector<std::thread> pool;

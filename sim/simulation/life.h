@@ -69,6 +69,32 @@ struct LifeResult {
   Percentiles km_to_limit[4];
 };
 
+// A sample's life after one of its accepted steps: what it takes to go on from there to the end
+// a run that never stopped reaches, to the bit. (The run on the last step's profiles is made
+// again from them: it is deterministic.)
+struct LifeSampleState {
+  // Its steps so far, only the last with its profiles (the others were passed to the step
+  // callback when they were taken); its km to the limits, its runs; once ended, its outcome.
+  LifeSample sample;
+  bool ended = false;                     // ran to its end: `sample` is its whole life
+  double next_wear_step_m = 0;            // the step control's wear step for the next step
+  std::vector<double> global_error_m[4];  // each wheel's Heun corrections summed, per element
+};
+
+// A life's state: every sample's (absent for one not begun).
+struct LifeCheckpoint {
+  std::vector<std::optional<LifeSampleState>> samples;
+};
+
+// Checkpoints of a life: `due` is asked after each accepted step of any sample (under the lock
+// the step callback holds, after it), and `save` then gets every sample's state; `resume` goes on
+// from one taken of the same case and settings.
+struct LifeCheckpointing {
+  const LifeCheckpoint* resume = nullptr;
+  std::function<bool()> due;
+  std::function<void(const LifeCheckpoint&)> save;
+};
+
 // The name of a wheel's profile at a step: "LF-1200km".
 std::string LifeProfileName(int wheel, double distance_m);
 
@@ -77,8 +103,10 @@ using LifeStepCallback = std::function<bool(int sample, const LifeStep& step, do
 
 // `c` with wear (c.dynamics_only false); its wear law's update threshold and distance
 // amplification are replaced (profiles held within a run, mileage explicit); c.life is not read.
+// Resumed from a checkpoint, the result is the uninterrupted life's, except that the steps
+// before the checkpoint carry no profiles.
 LifeResult RunLife(const Case& c, const LifeSettings& settings,
-                   const LifeStepCallback& on_step = {});
+                   const LifeStepCallback& on_step = {}, const LifeCheckpointing& checkpoints = {});
 
 // How far a wheel's measures are from the limits: the nearest one (its measure's name "sh", "sd",
 // "qr" or "hollow", the value and the limit), its margin negative once past it; absent when no

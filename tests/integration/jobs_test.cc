@@ -855,34 +855,54 @@ TEST_F(JobsTest, StoredProfilesAndDeletion) {
 // kill -9 in the middle of a job: the database stays readable, the job that was running is
 // resumed (replayed, skipping what was stored) and ends with exactly the result of an
 // uninterrupted run, with every event once; the job queued behind it still runs.
-// A life job killed mid-life runs again from its start after the restart (it has no
-// checkpoints): its events have no gap and no repeat, one snapshot per wheel and step, and its
-// result is an uninterrupted run's to the bit.
-TEST_F(JobsTest, ALifeJobSurvivesKillNineWithTheResultOfAnUninterruptedRun) {
+// A life job goes on from its last checkpoint (taken after a step) after kill -9, and from the
+// step where SIGTERM stopped it: its events have no gap and no repeat, one snapshot per wheel
+// and step, and its result is an uninterrupted run's to the bit.
+TEST_F(JobsTest, ALifeJobGoesOnFromItsCheckpointToTheResultOfAnUninterruptedRun) {
   ASSERT_EQ(daemon_->Stop(SIGTERM, std::chrono::seconds(10)), 0);
-  Start({"--workers", "1"});
+  const std::vector<std::string> args = {"--workers", "1", "--checkpoint-interval-s", "0"};
+  Start(args);
   auto spec_json = ShortLifeCase();
   spec_json["life"]["target_distance_km"] = 30000;
-  spec_json["life"]["wear_step_m"] = 2e-5;
+  spec_json["life"]["wear_step_m"] = 5e-6;
   spec_json["life"]["limits"] = {{"hollow_max_m", 1e-3}};  // not reached: the target ends it
   v1::JobSpec spec;
   ASSERT_FALSE(jobspec::ParseCaseJson(spec_json.dump(), &spec).has_value());
   const std::string job = Submit(spec).job_id();
   StopAfterProgress(job, 3, SIGKILL);
-  Start({"--workers", "1"});
+  Start(args);
+  StopAfterProgress(job, 2, SIGTERM);
+  Start(args);
   const auto events = WatchAll(job);
   ASSERT_FALSE(events.empty());
   EXPECT_EQ(events.back().state().state(), v1::JOB_STATE_SUCCEEDED);
   int snapshots = 0;
   int results = 0;
+  std::vector<std::string> resumed;
+  double last_progress_m = -1;
+  double progress_at_sigterm_m = -1;
   for (size_t i = 0; i < events.size(); ++i) {
     EXPECT_EQ(events[i].seq(), i + 1);
     snapshots += events[i].has_snapshot() ? 1 : 0;
     results += events[i].has_result() ? 1 : 0;
+    if (events[i].has_progress()) last_progress_m = events[i].progress().distance_m();
+    if (events[i].has_state() && events[i].state().reason().find("resumed") == 0) {
+      resumed.push_back(events[i].state().reason());
+      if (resumed.size() == 2) progress_at_sigterm_m = last_progress_m;
+    }
   }
   EXPECT_EQ(results, 1);
+  ASSERT_EQ(resumed.size(), 2u);
+  for (const auto& reason : resumed) {
+    EXPECT_THAT(reason, HasSubstr("going on from its checkpoint at ")) << reason;
+    EXPECT_THAT(reason, HasSubstr(" km")) << reason;
+  }
+  // SIGTERM stopped it after a step, with a checkpoint there.
+  char at[64];
+  std::snprintf(at, sizeof at, "at %.0f km", progress_at_sigterm_m / 1e3);
+  EXPECT_THAT(resumed[1], HasSubstr(at));
   const v1::Result result = ResultOf(job);
-  ASSERT_GT(result.life().steps_size(), 3);
+  ASSERT_GT(result.life().steps_size(), 6);
   EXPECT_EQ(snapshots, 4 * result.life().steps_size());
   const std::string again = Submit(spec).job_id();
   EXPECT_EQ(WatchAll(again).back().state().state(), v1::JOB_STATE_SUCCEEDED);

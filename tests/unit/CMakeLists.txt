@@ -21,6 +21,8 @@ wheelwear_add_test(wear_laws_test SOURCES wear_laws_test.cc LIBS wheelwear_sim L
 wheelwear_add_test(life_test SOURCES life_test.cc LIBS wheelwear_sim LABELS unit)
 wheelwear_add_test(life_threads_test SOURCES life_threads_test.cc LIBS wheelwear_sim
   LABELS unit-threads)
+wheelwear_add_test(life_checkpoint_test SOURCES life_checkpoint_test.cc LIBS wheelwear_sim
+  LABELS unit-threads)
 wheelwear_add_test(storage_stores_test SOURCES storage_stores_test.cc
   LIBS wheelwear_storage LABELS unit-threads)
 wheelwear_add_test(slurm_parse_test SOURCES slurm_test.cc LIBS wheelwear_server LABELS unit)
