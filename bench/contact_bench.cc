@@ -28,10 +28,22 @@ FastsimInput TreadCase() {
   return in;
 }
 
-void BM_FastsimField(benchmark::State& state) {
+// Arguments: the grid (n x n) and the kernel (0: the one the CPU allows, 1: scalar). Every cell
+// of the grid is in contact (the strips cover the ellipse): the counter per_cell is the time
+// per element in contact (issue 23: at most 7 ns with the local outputs).
+Fastsim MakeFastsim(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  const Fastsim fastsim(n, n);
-  FastsimField field(n, n);
+  const Fastsim f(n, n, state.range(1) == 1 ? FastsimKernel::kScalar : FastsimKernel::kAuto);
+  state.SetLabel(f.vectorized() ? "avx2" : "scalar");
+  state.counters["per_cell"] =
+      benchmark::Counter(static_cast<double>(n * n), benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
+  return f;
+}
+
+void BM_FastsimField(benchmark::State& state) {
+  const Fastsim fastsim = MakeFastsim(state);
+  FastsimField field(fastsim.nx(), fastsim.ny());
   FastsimInput in = TreadCase();
   for (auto _ : state) {
     fastsim.CalcField(in, &field);
@@ -39,22 +51,21 @@ void BM_FastsimField(benchmark::State& state) {
     in.creep_y = -in.creep_y;  // keep the compiler from hoisting the work
   }
 }
-BENCHMARK(BM_FastsimField)->Arg(10)->Arg(20)->Arg(40);
+BENCHMARK(BM_FastsimField)->ArgsProduct({{10, 20, 40}, {0, 1}});
 
 void BM_FastsimTotals(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const Fastsim fastsim(n, n);
+  const Fastsim fastsim = MakeFastsim(state);
   FastsimInput in = TreadCase();
   for (auto _ : state) {
     benchmark::DoNotOptimize(fastsim.CalcTotals(in));
     in.creep_y = -in.creep_y;
   }
 }
-BENCHMARK(BM_FastsimTotals)->Arg(10)->Arg(20)->Arg(40);
+BENCHMARK(BM_FastsimTotals)->ArgsProduct({{10, 20, 40}, {0, 1}});
 
 void BM_FastsimFullSlip(benchmark::State& state) {
-  const Fastsim fastsim(20, 20);
-  FastsimField field(20, 20);
+  const Fastsim fastsim = MakeFastsim(state);
+  FastsimField field(fastsim.nx(), fastsim.ny());
   FastsimInput in = TreadCase();
   in.creep_x = 0.02;
   for (auto _ : state) {
@@ -63,7 +74,7 @@ void BM_FastsimFullSlip(benchmark::State& state) {
     in.creep_y = -in.creep_y;
   }
 }
-BENCHMARK(BM_FastsimFullSlip);
+BENCHMARK(BM_FastsimFullSlip)->ArgsProduct({{20}, {0, 1}});
 
 void BM_WheelRailHertz(benchmark::State& state) {
   double r = 0.42;

@@ -5,6 +5,13 @@
 #include <cmath>
 #include <numbers>
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define WHEELWEAR_FASTSIM_AVX2 1
+#include <immintrin.h>
+#else
+#define WHEELWEAR_FASTSIM_AVX2 0
+#endif
+
 namespace wheelwear::contact {
 namespace {
 
@@ -194,25 +201,28 @@ struct StripWalk {
   }
 };
 
+// What the kernel sums over the strips, in strip order.
+struct Sums {
+  FastsimTotals totals;
+  double work_local = 0, slip_area = 0, total_area = 0;
+};
+
+// Every strip, two at a time, added to `sums`.
 template <bool kLocal, typename Patch>
-FastsimTotals Kernel(const Patch& patch, int nx, int ny, double l1, double l2, double wx0,
-                     double wy0, double spin, FastsimField* field) {
+void WalkStrips(const Patch& patch, int nx, int ny, double l1, double l2, double wx0, double wy0,
+                double spin, FastsimField* field, Sums* sums) {
   using Walk = StripWalk<kLocal, Patch>;
   const Walk walk{patch, nx, l1, l2, wx0, wy0, spin, field};
-  FastsimTotals totals;
-  double work_local = 0;
-  double slip_area = 0;
-  double total_area = 0;
   auto finish = [&](const typename Walk::State& st) {
-    totals.fx_n += st.fx;
-    totals.fy_n += st.fy;
-    totals.mz_n_m += st.mz;
+    sums->totals.fx_n += st.fx;
+    sums->totals.fy_n += st.fy;
+    sums->totals.mz_n_m += st.mz;
     if constexpr (kLocal) {
       field->strip_y_m[static_cast<size_t>(st.j)] = st.strip.y;
       field->strip_work_n[static_cast<size_t>(st.j)] = st.strip_work;
-      work_local += st.strip_work;
-      slip_area += st.slip_area;
-      total_area += st.total_area;
+      sums->work_local += st.strip_work;
+      sums->slip_area += st.slip_area;
+      sums->total_area += st.total_area;
     }
   };
   int j = 0;
@@ -231,11 +241,215 @@ FastsimTotals Kernel(const Patch& patch, int nx, int ny, double l1, double l2, d
     for (int i = 0; i < nx; ++i) walk.Cell(a, i);
     finish(a);
   }
+}
+
+template <bool kLocal>
+FastsimTotals Finish(const Sums& sums, FastsimField* field) {
   if constexpr (kLocal) {
-    field->work_local_n = work_local;
-    field->slip_area_fraction = total_area > 0 ? slip_area / total_area : 0.0;
+    field->work_local_n = sums.work_local;
+    field->slip_area_fraction = sums.total_area > 0 ? sums.slip_area / sums.total_area : 0.0;
   }
-  return totals;
+  return sums.totals;
+}
+
+#if WHEELWEAR_FASTSIM_AVX2
+// The same kernel on four strips at once (AVX2, chosen at run time): each lane does a scalar
+// cell's arithmetic in the same order with the same IEEE operations (no fused multiply-adds:
+// only "avx2" is enabled, not "fma"), a slipping lane's Newton steps end where its scalar ones
+// would (a lane that has converged is held), and the strips' sums are added in strip order. The
+// results are therefore the scalar kernel's to the bit (tests/unit/contact_fastsim_test.cc). A
+// last block of fewer than four strips fills its spare lanes with copies of its last strip.
+#define WHEELWEAR_AVX2_INLINE [[gnu::always_inline]] inline __attribute__((target("avx2")))
+
+using V = __m256d;
+
+WHEELWEAR_AVX2_INLINE V Set(double x) { return _mm256_set1_pd(x); }
+// std::max(a, b) lane by lane: (a < b) ? b : a.
+WHEELWEAR_AVX2_INLINE V StdMax(V a, V b) {
+  return _mm256_blendv_pd(a, b, _mm256_cmp_pd(a, b, _CMP_LT_OQ));
+}
+WHEELWEAR_AVX2_INLINE V Select(V mask, V if_true, V if_false) {
+  return _mm256_blendv_pd(if_false, if_true, mask);
+}
+WHEELWEAR_AVX2_INLINE V Abs(V x) { return _mm256_andnot_pd(Set(-0.0), x); }
+// The lanes of each vector, to be read one by one.
+template <size_t N>
+WHEELWEAR_AVX2_INLINE void Spill(const V (&v)[N], double (&out)[N][4]) {
+  for (size_t k = 0; k < N; ++k) _mm256_store_pd(out[k], v[k]);
+}
+
+// Four strips' geometry and the parameter of their bound (the ellipse's q_y, a given strip's
+// peak), lane k strip j + k; past the last strip (a block of fewer than four) the lanes repeat
+// it, and their results are dropped.
+struct Lanes {
+  V y, half_length, width, bound;
+};
+inline double BoundParameter(const EllipsePatch::Strip& s) { return s.q_y; }
+inline double BoundParameter(const GivenStrips::Strip& s) { return s.peak; }
+template <typename Patch>
+WHEELWEAR_AVX2_INLINE Lanes LanesOf(const Patch& p, int j, int last) {
+  const typename Patch::Strip s0 = p.At(j), s1 = p.At(std::min(j + 1, last)),
+                              s2 = p.At(std::min(j + 2, last)), s3 = p.At(std::min(j + 3, last));
+  return {_mm256_setr_pd(s0.y, s1.y, s2.y, s3.y),
+          _mm256_setr_pd(s0.half_length, s1.half_length, s2.half_length, s3.half_length),
+          _mm256_setr_pd(s0.width, s1.width, s2.width, s3.width),
+          _mm256_setr_pd(BoundParameter(s0), BoundParameter(s1), BoundParameter(s2),
+                         BoundParameter(s3))};
+}
+// Each patch's Bound, lane by lane.
+WHEELWEAR_AVX2_INLINE V BoundOf(const EllipsePatch& p, const Lanes& s, V x) {
+  const V q = s.bound - x * x * Set(p.inv_a2);
+  return p.parabolic ? Set(p.g_max) * q : Set(p.g_max) * _mm256_sqrt_pd(q);
+}
+WHEELWEAR_AVX2_INLINE V BoundOf(const GivenStrips& /*p*/, const Lanes& s, V x) {
+  const V q = Set(1.0) - x * x / (s.half_length * s.half_length);
+  return s.bound * _mm256_sqrt_pd(StdMax(Set(0.0), q));
+}
+
+// ProjectOntoBound on the lanes in `slipping` (the others are returned as they came).
+WHEELWEAR_AVX2_INLINE void ProjectLanes(double l1, double l2, V g, V slipping, V* tx, V* ty) {
+  if (l1 == l2) {
+    const V scale = g / _mm256_sqrt_pd(*tx * *tx + *ty * *ty);
+    *tx = Select(slipping, *tx * scale, *tx);
+    *ty = Select(slipping, *ty * scale, *ty);
+    return;
+  }
+  const V vl1 = Set(l1), vl2 = Set(l2);
+  const V l_max = Set(std::max(l1, l2));
+  const V ux = vl1 * *tx;
+  const V uy = vl2 * *ty;
+  const V u2 = ux * ux + uy * uy;
+  const V u = _mm256_sqrt_pd(u2);
+  const V lower = StdMax(Set(0.0), u / g - l_max);
+  V mu = StdMax(lower, u / g - (vl1 * ux * ux + vl2 * uy * uy) / u2);
+  V ax = mu + vl1;
+  V ay = mu + vl2;
+  V r = Set(1.0) / (ax * ay);
+  V active = slipping;
+  for (int iter = 0; iter < 8 && _mm256_movemask_pd(active) != 0; ++iter) {
+    const V ix = ay * r;
+    const V iy = ax * r;
+    const V px = ux * ix;
+    const V py = uy * iy;
+    const V p2 = px * px + py * py;
+    const V step = p2 * (_mm256_sqrt_pd(p2) - g) / (g * (px * px * ix + py * py * iy));
+    const V mu_next = StdMax(lower, mu + step);
+    const V ax_next = mu_next + vl1;
+    const V ay_next = mu_next + vl2;
+    mu = Select(active, mu_next, mu);
+    ax = Select(active, ax_next, ax);
+    ay = Select(active, ay_next, ay);
+    r = Select(active, Set(1.0) / (ax_next * ay_next), r);
+    // Converged lanes stop where the scalar loop breaks.
+    const V done = _mm256_cmp_pd(Abs(step), Set(1e-5) * (mu_next + l_max), _CMP_LE_OQ);
+    active = _mm256_andnot_pd(done, active);
+  }
+  *tx = Select(slipping, ux * ay * r, *tx);
+  *ty = Select(slipping, uy * ax * r, *ty);
+}
+
+template <bool kLocal, typename Patch>
+__attribute__((target("avx2"))) FastsimTotals KernelAvx2(const Patch& patch, int nx, int ny,
+                                                         double l1, double l2, double wx0,
+                                                         double wy0, double spin,
+                                                         FastsimField* field) {
+  Sums sums;
+  const V vl1 = Set(l1), vl2 = Set(l2), vspin = Set(spin), vwy0 = Set(wy0), half = Set(0.5);
+  for (int j = 0; j < ny; j += 4) {
+    const int lanes = std::min(4, ny - j);
+    const Lanes s = LanesOf(patch, j, ny - 1);
+    const V dx = Set(2.0) * s.half_length / Set(static_cast<double>(nx));
+    const V area = dx * s.width;
+    const V wx = Set(wx0) - vspin * s.y;
+    V px = Set(0.0), py = Set(0.0), fx = Set(0.0), fy = Set(0.0), mz = Set(0.0);
+    V strip_work = Set(0.0), lane_slip_area = Set(0.0), lane_area = Set(0.0);
+    for (int i = 0; i < nx; ++i) {
+      const V x = s.half_length - Set(i + 0.5) * dx;
+      const V h = i == 0 ? half * dx : dx;
+      const V wy = vwy0 + vspin * (x + half * h);
+      V tx = px - h * wx;
+      V ty = py - h * wy;
+      const V bound = BoundOf(patch, s, x);
+      const V t2 = tx * tx + ty * ty;
+      const V slipping = _mm256_cmp_pd(t2, bound * bound, _CMP_GT_OQ);
+      const int slip_bits = _mm256_movemask_pd(slipping);
+      if (slip_bits != 0) ProjectLanes(l1, l2, bound, slipping, &tx, &ty);
+      if constexpr (kLocal) {
+        const V sx = Select(slipping, vl1 * (wx - (px - tx) / h), Set(0.0));
+        const V sy = Select(slipping, vl2 * (wy - (py - ty) / h), Set(0.0));
+        V work = Select(slipping, -(half * (px + tx) * sx + half * (py + ty) * sy) * h * s.width,
+                        Set(0.0));
+        if (i == nx - 1) work = work + half * (vl1 * tx * tx + vl2 * ty * ty) * s.width;
+        // Stored one by one: Spill's array of vectors costs 50 % more here (measured).
+        alignas(32) double b[8][4];
+        _mm256_store_pd(b[0], x);
+        _mm256_store_pd(b[1], s.y);
+        _mm256_store_pd(b[2], area);
+        _mm256_store_pd(b[3], tx);
+        _mm256_store_pd(b[4], ty);
+        _mm256_store_pd(b[5], sx);
+        _mm256_store_pd(b[6], sy);
+        _mm256_store_pd(b[7], work);
+        auto store = [&](int lane) {
+          const auto k = static_cast<size_t>((j + lane) * nx + i);
+          field->x_m[k] = b[0][lane];
+          field->y_m[k] = b[1][lane];
+          field->area_m2[k] = b[2][lane];
+          field->px_pa[k] = b[3][lane];
+          field->py_pa[k] = b[4][lane];
+          field->slip_x[k] = b[5][lane];
+          field->slip_y[k] = b[6][lane];
+          field->slipping[k] = static_cast<std::uint8_t>((slip_bits >> lane) & 1);
+          field->work_n[k] = b[7][lane];
+        };
+        // A loop of a constant four is unrolled: the full blocks take it.
+        if (lanes == 4) {
+          for (int lane = 0; lane < 4; ++lane) store(lane);
+        } else {
+          for (int lane = 0; lane < lanes; ++lane) store(lane);
+        }
+        strip_work = strip_work + work;
+        lane_slip_area = lane_slip_area + Select(slipping, area, Set(0.0));
+        lane_area = lane_area + area;
+      }
+      px = tx;
+      py = ty;
+      fx = fx + tx * area;
+      fy = fy + ty * area;
+      mz = mz + (ty * x - tx * s.y) * area;
+    }
+    alignas(32) double f[7][4];
+    Spill({fx, fy, mz, strip_work, lane_slip_area, lane_area, s.y}, f);
+    for (int lane = 0; lane < lanes; ++lane) {
+      sums.totals.fx_n += f[0][lane];
+      sums.totals.fy_n += f[1][lane];
+      sums.totals.mz_n_m += f[2][lane];
+      if constexpr (kLocal) {
+        field->strip_y_m[static_cast<size_t>(j + lane)] = f[6][lane];
+        field->strip_work_n[static_cast<size_t>(j + lane)] = f[3][lane];
+        sums.work_local += f[3][lane];
+        sums.slip_area += f[4][lane];
+        sums.total_area += f[5][lane];
+      }
+    }
+  }
+  return Finish<kLocal>(sums, field);
+}
+#undef WHEELWEAR_AVX2_INLINE
+#endif  // WHEELWEAR_FASTSIM_AVX2
+
+// The kernel the CPU allows: four strips at a time where it has AVX2 and `vector` asks for it.
+template <bool kLocal, typename Patch>
+FastsimTotals Kernel(const Patch& patch, int nx, int ny, double l1, double l2, double wx0,
+                     double wy0, double spin, FastsimField* field, bool vector) {
+#if WHEELWEAR_FASTSIM_AVX2
+  if (vector) return KernelAvx2<kLocal>(patch, nx, ny, l1, l2, wx0, wy0, spin, field);
+#else
+  (void)vector;
+#endif
+  Sums sums;
+  WalkStrips<kLocal>(patch, nx, ny, l1, l2, wx0, wy0, spin, field, &sums);
+  return Finish<kLocal>(sums, field);
 }
 
 struct Flexibilities {
@@ -257,10 +471,11 @@ Flexibilities CalcFlexibilities(double a, double b, double poisson, double g_mod
 // the local outputs, K-hat (4.12).
 template <bool kLocal, typename Patch>
 FastsimTotals Run(const Patch& patch, double a, double b, double xi, double eta, double phi,
-                  double shear_modulus_pa, double poisson, int nx, int ny, FastsimField* field) {
+                  double shear_modulus_pa, double poisson, int nx, int ny, bool vector,
+                  FastsimField* field) {
   const Flexibilities f = CalcFlexibilities(a, b, poisson, shear_modulus_pa);
   FastsimTotals t =
-      Kernel<kLocal>(patch, nx, ny, f.l1, f.l2, xi / f.l1, eta / f.l2, phi / f.l3, field);
+      Kernel<kLocal>(patch, nx, ny, f.l1, f.l2, xi / f.l1, eta / f.l2, phi / f.l3, field, vector);
   t.work_global_n = -(t.fx_n * xi + t.fy_n * eta + t.mz_n_m * phi);
   if constexpr (kLocal) {
     field->totals = t;
@@ -271,20 +486,34 @@ FastsimTotals Run(const Patch& patch, double a, double b, double xi, double eta,
 }
 
 template <bool kLocal>
-FastsimTotals EllipseKernel(const FastsimInput& in, int nx, int ny, FastsimField* field) {
+FastsimTotals EllipseKernel(const FastsimInput& in, int nx, int ny, bool vector,
+                            FastsimField* field) {
   return Run<kLocal>(EllipsePatch(in, ny), in.a_m, in.b_m, in.creep_x, in.creep_y, in.spin_per_m,
-                     in.shear_modulus_pa, in.poisson_ratio, nx, ny, field);
+                     in.shear_modulus_pa, in.poisson_ratio, nx, ny, vector, field);
 }
 
 template <bool kLocal>
-FastsimTotals StripKernel(const StripPatchInput& in, int nx, int ny, FastsimField* field) {
+FastsimTotals StripKernel(const StripPatchInput& in, int nx, int ny, bool vector,
+                          FastsimField* field) {
   const StripPatch& p = *in.patch;
   return Run<kLocal>(GivenStrips(p, in.friction_coefficient), p.equivalent_a_m, p.equivalent_b_m,
                      in.creep_x, in.creep_y, in.spin_per_m, in.shear_modulus_pa, in.poisson_ratio,
-                     nx, ny, field);
+                     nx, ny, vector, field);
 }
 
 }  // namespace
+
+bool Fastsim::Avx2Available() {
+#if WHEELWEAR_FASTSIM_AVX2
+  static const bool available = __builtin_cpu_supports("avx2");
+  return available;
+#else
+  return false;
+#endif
+}
+
+Fastsim::Fastsim(int nx, int ny, FastsimKernel kernel)
+    : nx_(nx), ny_(ny), vector_(kernel != FastsimKernel::kScalar && Avx2Available()) {}
 
 FastsimField::FastsimField(int cells_x, int strips_y)
     : nx(cells_x),
@@ -302,12 +531,12 @@ FastsimField::FastsimField(int cells_x, int strips_y)
       strip_work_n(static_cast<size_t>(ny)) {}
 
 FastsimTotals Fastsim::CalcTotals(const FastsimInput& input) const {
-  return EllipseKernel<false>(input, nx_, ny_, nullptr);
+  return EllipseKernel<false>(input, nx_, ny_, vector_, nullptr);
 }
 
 void Fastsim::CalcField(const FastsimInput& input, FastsimField* field) const {
   assert(field != nullptr && field->nx == nx_ && field->ny == ny_);
-  EllipseKernel<true>(input, nx_, ny_, field);
+  EllipseKernel<true>(input, nx_, ny_, vector_, field);
 }
 
 StripPatchInput OnPatch(const FastsimInput& in, const StripPatch& patch) {
@@ -324,13 +553,13 @@ StripPatchInput OnPatch(const FastsimInput& in, const StripPatch& patch) {
 
 FastsimTotals Fastsim::CalcTotals(const StripPatchInput& input) const {
   assert(input.patch != nullptr && input.patch->strips() == ny_);
-  return StripKernel<false>(input, nx_, ny_, nullptr);
+  return StripKernel<false>(input, nx_, ny_, vector_, nullptr);
 }
 
 void Fastsim::CalcField(const StripPatchInput& input, FastsimField* field) const {
   assert(field != nullptr && field->nx == nx_ && field->ny == ny_);
   assert(input.patch != nullptr && input.patch->strips() == ny_);
-  StripKernel<true>(input, nx_, ny_, field);
+  StripKernel<true>(input, nx_, ny_, vector_, field);
 }
 
 }  // namespace wheelwear::contact

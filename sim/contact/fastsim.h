@@ -109,13 +109,20 @@ struct StripPatchInput {
 // The rolling of `in` (friction, creepages, material) on `patch` instead of in's ellipse.
 StripPatchInput OnPatch(const FastsimInput& in, const StripPatch& patch);
 
+// The kernel that runs: one strip after another, or four strips at a time where the CPU has AVX2
+// (chosen at run time). Both give the same results to the bit; kAuto takes the faster one the
+// CPU has, and kScalar is kept for the tests and for CPUs without AVX2.
+enum class FastsimKernel { kAuto, kScalar };
+
 class Fastsim {
  public:
   // nx, ny >= 1: cells per strip and strips.
-  Fastsim(int nx, int ny) : nx_(nx), ny_(ny) {}
+  Fastsim(int nx, int ny, FastsimKernel kernel = FastsimKernel::kAuto);
 
   int nx() const { return nx_; }
   int ny() const { return ny_; }
+  bool vectorized() const { return vector_; }  // four strips at a time
+  static bool Avx2Available();
 
   // Totals only, for the dynamics' right-hand side. Allocates nothing.
   FastsimTotals CalcTotals(const FastsimInput& input) const;
@@ -129,6 +136,7 @@ class Fastsim {
  private:
   int nx_;
   int ny_;
+  bool vector_;
 };
 
 }  // namespace wheelwear::contact

@@ -1,6 +1,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -249,6 +250,83 @@ TEST(Fastsim, TotalsVariantAgreesWithTheFieldVariant) {
   EXPECT_EQ(t.fx_n, field.totals.fx_n);
   EXPECT_EQ(t.fy_n, field.totals.fy_n);
   EXPECT_EQ(t.mz_n_m, field.totals.mz_n_m);
+}
+
+// The kernel that takes four strips at a time (AVX2) gives the scalar kernel's results to the
+// bit: every local output and every total, on both bounds and on a patch given strip by strip,
+// at strip counts that do and do not divide by four, in adhesion, partial and full slip, with
+// spin. 600 random cases of each kind (a fixed seed).
+TEST(Fastsim, TheVectorKernelGivesTheScalarResultsToTheBit) {
+  if (!Fastsim::Avx2Available()) GTEST_SKIP() << "this CPU has no AVX2";
+  std::mt19937_64 rng(20261221);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto expect_same = [](const FastsimField& a, const FastsimField& b) {
+    EXPECT_EQ(a.px_pa, b.px_pa);
+    EXPECT_EQ(a.py_pa, b.py_pa);
+    EXPECT_EQ(a.slip_x, b.slip_x);
+    EXPECT_EQ(a.slip_y, b.slip_y);
+    EXPECT_EQ(a.slipping, b.slipping);
+    EXPECT_EQ(a.work_n, b.work_n);
+    EXPECT_EQ(a.x_m, b.x_m);
+    EXPECT_EQ(a.y_m, b.y_m);
+    EXPECT_EQ(a.area_m2, b.area_m2);
+    EXPECT_EQ(a.strip_y_m, b.strip_y_m);
+    EXPECT_EQ(a.strip_work_n, b.strip_work_n);
+    EXPECT_EQ(a.totals.fx_n, b.totals.fx_n);
+    EXPECT_EQ(a.totals.fy_n, b.totals.fy_n);
+    EXPECT_EQ(a.totals.mz_n_m, b.totals.mz_n_m);
+    EXPECT_EQ(a.work_local_n, b.work_local_n);
+    EXPECT_EQ(a.slip_area_fraction, b.slip_area_fraction);
+  };
+  int slipping_cells = 0, cells = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const int nx = 3 + static_cast<int>(unit(rng) * 30);
+    const int ny = 1 + static_cast<int>(unit(rng) * 30);
+    const double b = 2e-3 + 8e-3 * unit(rng);
+    const double a = b * (0.3 + 3.0 * unit(rng));
+    // Creepages from adhesion to full slip (|xi| up to 1 %), spin up to 3 1/m.
+    const double scale = std::pow(10.0, -5.0 + 3.0 * unit(rng));
+    FastsimInput in = Case(a, b, scale * (2 * unit(rng) - 1), scale * (2 * unit(rng) - 1),
+                           3.0 * (2 * unit(rng) - 1) * (unit(rng) < 0.7 ? 1 : 0));
+    in.bound = trial % 2 == 0 ? TractionBound::kParabolic : TractionBound::kElliptic;
+    const Fastsim scalar(nx, ny, FastsimKernel::kScalar), vector(nx, ny);
+    ASSERT_FALSE(scalar.vectorized());
+    ASSERT_TRUE(vector.vectorized());
+    FastsimField fs(nx, ny), fv(nx, ny);
+    scalar.CalcField(in, &fs);
+    vector.CalcField(in, &fv);
+    expect_same(fs, fv);
+    const FastsimTotals ts = scalar.CalcTotals(in), tv = vector.CalcTotals(in);
+    EXPECT_EQ(ts.fx_n, tv.fx_n);
+    EXPECT_EQ(ts.fy_n, tv.fy_n);
+    EXPECT_EQ(ts.mz_n_m, tv.mz_n_m);
+    EXPECT_EQ(ts.work_global_n, tv.work_global_n);
+    for (const std::uint8_t c : fs.slipping) slipping_cells += c;
+    cells += nx * ny;
+
+    // A patch given strip by strip: strips of random lengths and peaks.
+    StripPatch patch;
+    patch.strip_width_m = 2 * b / ny;
+    for (int j = 0; j < ny; ++j) {
+      patch.y_m.push_back(-b + (j + 0.5) * patch.strip_width_m);
+      patch.half_length_m.push_back(a * (0.2 + 0.8 * unit(rng)));
+      patch.peak_pressure_pa.push_back(1e9 * unit(rng));
+    }
+    patch.equivalent_a_m = a;
+    patch.equivalent_b_m = b;
+    const StripPatchInput on = OnPatch(in, patch);
+    scalar.CalcField(on, &fs);
+    vector.CalcField(on, &fv);
+    expect_same(fs, fv);
+    EXPECT_EQ(scalar.CalcTotals(on).fy_n, vector.CalcTotals(on).fy_n);
+    if (::testing::Test::HasFailure()) {
+      ADD_FAILURE() << "trial " << trial << ": nx " << nx << " ny " << ny;
+      break;
+    }
+  }
+  // The cases span adhesion and slip.
+  EXPECT_GT(slipping_cells, cells / 5);
+  EXPECT_LT(slipping_cells, cells * 4 / 5);
 }
 
 }  // namespace
