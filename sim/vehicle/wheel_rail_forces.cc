@@ -102,14 +102,14 @@ Wrench UnitWrench(const ContactFrame& frame, ContactForces per_newton) {
   return ContactWrench(frame, per_newton);
 }
 
-// The wrench of a wheel whose patches carry the shares `share` of its unit load.
-Wrench SharedWrench(const PatchLoad* patches, int count, const double* share) {
-  if (count == 1) return UnitWrench(patches[0].frame, patches[0].per_newton);
+// The wrench of a wheel whose patches, of unit wrenches `unit`, carry the shares `share` of its
+// unit load.
+Wrench SharedWrench(const Wrench* unit, int count, const double* share) {
+  if (count == 1) return unit[0];
   Wrench w;
   for (int i = 0; i < count; ++i) {
-    const Wrench u = UnitWrench(patches[i].frame, patches[i].per_newton);
-    w.force_n += share[i] * u.force_n;
-    w.moment_n_m += share[i] * u.moment_n_m;
+    w.force_n += share[i] * unit[i].force_n;
+    w.moment_n_m += share[i] * unit[i].moment_n_m;
   }
   return w;
 }
@@ -124,19 +124,27 @@ std::array<double, 2> EquilibriumNormalLoads(const ContactFrame& left, const Con
                           vertical_load_n, roll_moment_n_m);
 }
 
-void SplitWheelLoad(const PatchLoad* patches, int count, double total_n, double* loads_n) {
+namespace {
+
+// Each patch's k_i = (cos(gamma_i) / c_i)^(3/2), so that N_i(d) = k_i (d - g_i)+^(3/2): increasing
+// and convex in the approach d. Computed once per set of patches (a pow and a cos each).
+void PatchStiffness(const PatchLoad* patches, int count, double* k) {
+  for (int i = 0; i < std::min(count, kMaxWheelPatches); ++i) {
+    k[i] =
+        std::pow(std::cos(patches[i].frame.plane_angle_rad) / patches[i].compliance_m_per_n23, 1.5);
+  }
+}
+
+// SplitWheelLoad with the patches' stiffness k (PatchStiffness).
+void Split(const PatchLoad* patches, int count, const double* k, double total_n, double* loads_n) {
   if (count == 1 || !(total_n > 0)) {
     for (int i = 0; i < count; ++i) loads_n[i] = i == 0 ? std::max(0.0, total_n) : 0.0;
     return;
   }
-  // N_i(d) = k_i (d - g_i)+^(3/2), k_i = (cos(gamma_i) / c_i)^(3/2): increasing and convex in d.
-  double k[kMaxWheelPatches] = {};
   bool active[kMaxWheelPatches] = {};
   const int n = std::min(count, kMaxWheelPatches);
   int closest = 0;
   for (int i = 0; i < n; ++i) {
-    k[i] =
-        std::pow(std::cos(patches[i].frame.plane_angle_rad) / patches[i].compliance_m_per_n23, 1.5);
     active[i] = true;
     if (patches[i].gap_m < patches[closest].gap_m) closest = i;
   }
@@ -195,18 +203,36 @@ void SplitWheelLoad(const PatchLoad* patches, int count, double total_n, double*
   }
 }
 
+}  // namespace
+
+void SplitWheelLoad(const PatchLoad* patches, int count, double total_n, double* loads_n) {
+  double k[kMaxWheelPatches] = {};
+  PatchStiffness(patches, count, k);
+  Split(patches, count, k, total_n, loads_n);
+}
+
 void EquilibriumPatchLoads(const PatchLoad* left, int left_count, const PatchLoad* right,
                            int right_count, double vertical_load_n, double roll_moment_n_m,
                            double* left_loads_n, double* right_loads_n) {
   // Start with the closest patches carrying all; each pass solves the wheels' totals with the
   // shares of the last, then shares each total by the common approach.
   double share_l[kMaxWheelPatches] = {1.0}, share_r[kMaxWheelPatches] = {1.0};
+  // What does not change from pass to pass, once: each patch's stiffness and unit wrench.
+  double k_l[kMaxWheelPatches] = {}, k_r[kMaxWheelPatches] = {};
+  PatchStiffness(left, left_count, k_l);
+  PatchStiffness(right, right_count, k_r);
+  // (A wheel has at most kMaxWheelPatches patches.)
+  const int nl = std::min(left_count, kMaxWheelPatches);
+  const int nr = std::min(right_count, kMaxWheelPatches);
+  Wrench unit_l[kMaxWheelPatches], unit_r[kMaxWheelPatches];
+  for (int i = 0; i < nl; ++i) unit_l[i] = UnitWrench(left[i].frame, left[i].per_newton);
+  for (int i = 0; i < nr; ++i) unit_r[i] = UnitWrench(right[i].frame, right[i].per_newton);
   for (int pass = 0; pass < 50; ++pass) {
-    const auto [tl, tr] = SolveWheelTotals(SharedWrench(left, left_count, share_l),
-                                           SharedWrench(right, right_count, share_r),
-                                           vertical_load_n, roll_moment_n_m);
-    SplitWheelLoad(left, left_count, tl, left_loads_n);
-    SplitWheelLoad(right, right_count, tr, right_loads_n);
+    const auto [tl, tr] =
+        SolveWheelTotals(SharedWrench(unit_l, nl, share_l), SharedWrench(unit_r, nr, share_r),
+                         vertical_load_n, roll_moment_n_m);
+    Split(left, left_count, k_l, tl, left_loads_n);
+    Split(right, right_count, k_r, tr, right_loads_n);
     double change = 0;
     auto update = [&change](const double* loads, int count, double t, double* share) {
       if (!(t > 0)) return;
