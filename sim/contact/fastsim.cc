@@ -348,6 +348,60 @@ WHEELWEAR_AVX2_INLINE void ProjectLanes(double l1, double l2, V g, V slipping, V
   *ty = Select(slipping, uy * ax * r, *ty);
 }
 
+// The cells' places and areas, which the tractions do not change, strip by strip: x as the
+// kernel has it, (hl - (i + 0.5) dx) lane by lane.
+WHEELWEAR_AVX2_INLINE void StripGeometry(const Lanes& s, V dx, V area, int j, int lanes, int nx,
+                                         FastsimField* field) {
+  alignas(32) double g[4][4];
+  _mm256_store_pd(g[0], s.half_length);
+  _mm256_store_pd(g[1], dx);
+  _mm256_store_pd(g[2], s.y);
+  _mm256_store_pd(g[3], area);
+  for (int lane = 0; lane < lanes; ++lane) {
+    const auto k0 = static_cast<size_t>((j + lane) * nx);
+    for (int i = 0; i < nx; ++i) {
+      const auto k = k0 + static_cast<size_t>(i);
+      field->x_m[k] = g[0][lane] - (i + 0.5) * g[1][lane];
+      field->y_m[k] = g[2][lane];
+      field->area_m2[k] = g[3][lane];
+    }
+  }
+}
+
+// Writes `cells` cells (from cell i0) of strips j.. j + lanes - 1 from the tile: each output's
+// rows (cell by cell, lanes across) transposed to each strip's cells.
+WHEELWEAR_AVX2_INLINE void FlushTile(const double (&tile)[5][4][4], const int (&slip)[4], int cells,
+                                     int i0, int j, int lanes, int nx, FastsimField* field) {
+  double* const out[5] = {field->px_pa.data(), field->py_pa.data(), field->slip_x.data(),
+                          field->slip_y.data(), field->work_n.data()};
+  for (int lane = 0; lane < lanes; ++lane) {
+    const auto k = static_cast<size_t>((j + lane) * nx + i0);
+    for (int c = 0; c < cells; ++c) {
+      field->slipping[k + static_cast<size_t>(c)] =
+          static_cast<std::uint8_t>((slip[c] >> lane) & 1);
+    }
+  }
+  if (cells == 4) {
+    for (int a = 0; a < 5; ++a) {
+      const V r0 = _mm256_load_pd(tile[a][0]), r1 = _mm256_load_pd(tile[a][1]);
+      const V r2 = _mm256_load_pd(tile[a][2]), r3 = _mm256_load_pd(tile[a][3]);
+      const V t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+      const V t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+      const V col[4] = {_mm256_permute2f128_pd(t0, t2, 0x20), _mm256_permute2f128_pd(t1, t3, 0x20),
+                        _mm256_permute2f128_pd(t0, t2, 0x31), _mm256_permute2f128_pd(t1, t3, 0x31)};
+      for (int lane = 0; lane < lanes; ++lane) {
+        _mm256_storeu_pd(out[a] + (j + lane) * nx + i0, col[lane]);
+      }
+    }
+    return;
+  }
+  for (int a = 0; a < 5; ++a) {
+    for (int lane = 0; lane < lanes; ++lane) {
+      for (int c = 0; c < cells; ++c) out[a][(j + lane) * nx + i0 + c] = tile[a][c][lane];
+    }
+  }
+}
+
 template <bool kLocal, typename Patch>
 __attribute__((target("avx2"))) FastsimTotals KernelAvx2(const Patch& patch, int nx, int ny,
                                                          double l1, double l2, double wx0,
@@ -363,6 +417,9 @@ __attribute__((target("avx2"))) FastsimTotals KernelAvx2(const Patch& patch, int
     const V wx = Set(wx0) - vspin * s.y;
     V px = Set(0.0), py = Set(0.0), fx = Set(0.0), fy = Set(0.0), mz = Set(0.0);
     V strip_work = Set(0.0), lane_slip_area = Set(0.0), lane_area = Set(0.0);
+    alignas(32) double tile[5][4][4];  // output, cell (i mod 4), lane
+    int slip_tile[4] = {0, 0, 0, 0};
+    if constexpr (kLocal) StripGeometry(s, dx, area, j, lanes, nx, field);
     for (int i = 0; i < nx; ++i) {
       const V x = s.half_length - Set(i + 0.5) * dx;
       const V h = i == 0 ? half * dx : dx;
@@ -380,34 +437,16 @@ __attribute__((target("avx2"))) FastsimTotals KernelAvx2(const Patch& patch, int
         V work = Select(slipping, -(half * (px + tx) * sx + half * (py + ty) * sy) * h * s.width,
                         Set(0.0));
         if (i == nx - 1) work = work + half * (vl1 * tx * tx + vl2 * ty * ty) * s.width;
-        // Stored one by one: Spill's array of vectors costs 50 % more here (measured).
-        alignas(32) double b[8][4];
-        _mm256_store_pd(b[0], x);
-        _mm256_store_pd(b[1], s.y);
-        _mm256_store_pd(b[2], area);
-        _mm256_store_pd(b[3], tx);
-        _mm256_store_pd(b[4], ty);
-        _mm256_store_pd(b[5], sx);
-        _mm256_store_pd(b[6], sy);
-        _mm256_store_pd(b[7], work);
-        auto store = [&](int lane) {
-          const auto k = static_cast<size_t>((j + lane) * nx + i);
-          field->x_m[k] = b[0][lane];
-          field->y_m[k] = b[1][lane];
-          field->area_m2[k] = b[2][lane];
-          field->px_pa[k] = b[3][lane];
-          field->py_pa[k] = b[4][lane];
-          field->slip_x[k] = b[5][lane];
-          field->slip_y[k] = b[6][lane];
-          field->slipping[k] = static_cast<std::uint8_t>((slip_bits >> lane) & 1);
-          field->work_n[k] = b[7][lane];
-        };
-        // A loop of a constant four is unrolled: the full blocks take it.
-        if (lanes == 4) {
-          for (int lane = 0; lane < 4; ++lane) store(lane);
-        } else {
-          for (int lane = 0; lane < lanes; ++lane) store(lane);
-        }
+        // Four cells at a time go out as rows, one vector store per strip and output, after a
+        // 4 x 4 transpose (scalar stores per lane would cost half the kernel's time).
+        const int c = i % 4;
+        _mm256_store_pd(tile[0][c], tx);
+        _mm256_store_pd(tile[1][c], ty);
+        _mm256_store_pd(tile[2][c], sx);
+        _mm256_store_pd(tile[3][c], sy);
+        _mm256_store_pd(tile[4][c], work);
+        slip_tile[c] = slip_bits;
+        if (c == 3 || i == nx - 1) FlushTile(tile, slip_tile, c + 1, i - c, j, lanes, nx, field);
         strip_work = strip_work + work;
         lane_slip_area = lane_slip_area + Select(slipping, area, Set(0.0));
         lane_area = lane_area + area;
