@@ -91,6 +91,25 @@ class SlurmTest : public ::testing::Test {
     return log.substr(start, log.find('\n', start) - start);
   }
 
+  // Waits (up to two minutes) for the job's progress to pass `fraction`, then kills its worker
+  // with SIGKILL; returns the Slurm job that ran it.
+  static std::string KillWorkerPastProgress(const DaemonProcess& d, const std::string& job,
+                                            double fraction) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (Show(d, job).value("progress", 0.0) < fraction &&
+           std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    const std::string sid = SlurmIdOf(d, job);
+    const auto pids = RunCommand({"pgrep", "-f", "worker --server .* --job " + job});
+    EXPECT_EQ(pids.exit_code, 0) << "no worker process for " << job;
+    for (std::istringstream in(pids.out); in;) {
+      int pid = 0;
+      if (in >> pid) kill(pid, SIGKILL);
+    }
+    return sid;
+  }
+
   std::string WriteFile(const std::string& name, const json& content) {
     const auto path = dir_.path() / name;
     std::ofstream(path) << content.dump(2);
@@ -285,18 +304,7 @@ TEST_F(SlurmTest, AKilledWorkerIsRunAgainAndItsJobEndsAsIfUninterrupted) {
   const auto submitted = Cli(*d, {"submit", case_file, "--json"});
   ASSERT_EQ(submitted.exit_code, 0) << submitted.err;
   const std::string job = json::parse(submitted.out).at("job_id");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (Show(*d, job).value("progress", 0.0) < 0.2 &&
-         std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  const std::string first_sid = SlurmIdOf(*d, job);
-  const auto pids = RunCommand({"pgrep", "-f", "worker --server .* --job " + job});
-  ASSERT_EQ(pids.exit_code, 0) << "no worker process for " << job;
-  for (std::istringstream in(pids.out); in;) {
-    int pid = 0;
-    if (in >> pid) kill(pid, SIGKILL);
-  }
+  const std::string first_sid = KillWorkerPastProgress(*d, job, 0.2);
   const json done = WaitForState(*d, job, "SUCCEEDED", std::chrono::seconds(120));
   ASSERT_EQ(done.value("state", ""), "SUCCEEDED") << done.dump();
   const std::string second_sid = SlurmIdOf(*d, job);
@@ -328,6 +336,49 @@ TEST_F(SlurmTest, AKilledWorkerIsRunAgainAndItsJobEndsAsIfUninterrupted) {
   const auto local =
       RunCommand({WHEELWEAR_BINARY, "run", case_file, "--out", (dir_.path() / "local").string()},
                  std::chrono::seconds(120));
+  ASSERT_EQ(local.exit_code, 0) << local.err;
+  EXPECT_EQ(json::parse(Slurp(dir_.path() / "local" / "summary.json")), r);
+}
+
+// A life job on Slurm, its worker killed mid-life: the next attempt goes on from the last
+// checkpoint the first worker sent (after a wear step; one at every step here), and the job ends
+// with one snapshot per wheel and step and exactly the result of `wheelwear run` of the case.
+TEST_F(SlurmTest, ALifeJobsKilledWorkerGoesOnFromItsCheckpointToTheLocalResult) {
+  auto d = SlurmDaemon("data", {"--slurm-max-attempts", "2", "--checkpoint-interval-s", "0"});
+  json life = ShortLifeCase();
+  life["life"]["target_distance_km"] = 30000;
+  life["life"]["wear_step_m"] = 5e-6;
+  life["life"]["limits"] = {{"hollow_max_m", 1e-3}};  // not reached: the target ends it
+  const std::string case_file = WriteFile("life.json", life);
+  const auto submitted = Cli(*d, {"submit", case_file, "--json"});
+  ASSERT_EQ(submitted.exit_code, 0) << submitted.err;
+  const std::string job = json::parse(submitted.out).at("job_id");
+  const std::string first_sid = KillWorkerPastProgress(*d, job, 0.2);
+  const json done = WaitForState(*d, job, "SUCCEEDED", std::chrono::seconds(300));
+  ASSERT_EQ(done.value("state", ""), "SUCCEEDED") << done.dump();
+  const std::string second_sid = SlurmIdOf(*d, job);
+  EXPECT_NE(second_sid, first_sid);
+  const std::string second_log =
+      Slurp(dir_.path() / "data" / "slurm" / ("worker-" + second_sid + ".log"));
+  EXPECT_THAT(second_log, HasSubstr("going on from its checkpoint at ")) << second_log;
+  EXPECT_THAT(second_log, HasSubstr(" km")) << second_log;
+
+  const auto events = Events(*d, job);
+  int results = 0, snapshots = 0;
+  for (size_t i = 0; i < events.size(); ++i) {
+    EXPECT_EQ(events[i].at("seq"), i + 1);
+    results += events[i].at("type") == "result" ? 1 : 0;
+    snapshots += events[i].at("type") == "snapshot" ? 1 : 0;
+  }
+  EXPECT_EQ(results, 1);
+  const auto result = Cli(*d, {"result", job, "--json"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const json r = json::parse(result.out);
+  ASSERT_TRUE(r.contains("life"));
+  EXPECT_EQ(snapshots, 4 * static_cast<int>(r["life"]["steps"].size()));
+  const auto local =
+      RunCommand({WHEELWEAR_BINARY, "run", case_file, "--out", (dir_.path() / "local").string()},
+                 std::chrono::seconds(300));
   ASSERT_EQ(local.exit_code, 0) << local.err;
   EXPECT_EQ(json::parse(Slurp(dir_.path() / "local" / "summary.json")), r);
 }
