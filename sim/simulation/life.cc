@@ -248,6 +248,30 @@ class SampleRun {
     return true;
   }
 
+  // Brings `s` up to this sample's last accepted step: the steps it lacks added (the one before
+  // them stripped of its profiles, their memory released), the rest copied.
+  void SaveTo(std::optional<LifeSampleState>* s) const {
+    if (!*s) s->emplace();
+    LifeSample& k = (*s)->sample;
+    for (size_t n = k.steps.size(); n < out_->steps.size(); ++n) {
+      if (!k.steps.empty()) {
+        for (profile::Profile& p : k.steps.back().profiles) {
+          p.y_m = std::vector<double>();
+          p.z_m = std::vector<double>();
+        }
+      }
+      k.steps.push_back(out_->steps[n]);
+    }
+    k.friction_factor = out_->friction_factor;
+    k.wear_factor = out_->wear_factor;
+    k.outcome = out_->outcome;
+    k.reason = out_->reason;
+    std::copy(std::begin(out_->wheels), std::end(out_->wheels), std::begin(k.wheels));
+    k.runs = out_->runs;
+    (*s)->next_wear_step_m = h_;
+    for (int w = 0; w < 4; ++w) (*s)->global_error_m[w] = global_error_[w];
+  }
+
  private:
   // Every operating case's run on `profiles`, as one (MeanOfRuns); the first that stops, as it
   // ended, its reason naming the case. The cases run side by side on threads_ threads; each run
@@ -400,29 +424,6 @@ class SampleRun {
     return true;
   }
 
- public:
-  // Brings `s` up to this sample's last accepted step: the steps it lacks added (the one before
-  // them stripped of its profiles), the rest copied.
-  void SaveTo(std::optional<LifeSampleState>* s) const {
-    if (!*s) s->emplace();
-    LifeSample& k = (*s)->sample;
-    for (size_t n = k.steps.size(); n < out_->steps.size(); ++n) {
-      if (!k.steps.empty()) {
-        for (profile::Profile& p : k.steps.back().profiles) p.y_m = p.z_m = {};
-      }
-      k.steps.push_back(out_->steps[n]);
-    }
-    k.friction_factor = out_->friction_factor;
-    k.wear_factor = out_->wear_factor;
-    k.outcome = out_->outcome;
-    k.reason = out_->reason;
-    std::copy(std::begin(out_->wheels), std::end(out_->wheels), std::begin(k.wheels));
-    k.runs = out_->runs;
-    (*s)->next_wear_step_m = h_;
-    for (int w = 0; w < 4; ++w) (*s)->global_error_m[w] = global_error_[w];
-  }
-
- private:
   const Case& base_;
   // The runs a step takes (the operating cases, or the case alone), with their shares.
   std::vector<std::pair<std::string, Case>> runs_;
