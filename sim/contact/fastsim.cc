@@ -544,7 +544,12 @@ FastsimTotals StripKernel(const StripPatchInput& in, int nx, int ny, bool vector
 
 bool Fastsim::Avx2Available() {
 #if WHEELWEAR_FASTSIM_AVX2
-  static const bool available = __builtin_cpu_supports("avx2");
+  // __builtin_cpu_init first: the first call may come from a static initialiser, before the
+  // runtime has read the CPU's features.
+  static const bool available = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
   return available;
 #else
   return false;
