@@ -438,7 +438,8 @@ __attribute__((target("avx2"))) FastsimTotals KernelAvx2(const Patch& patch, int
                         Set(0.0));
         if (i == nx - 1) work = work + half * (vl1 * tx * tx + vl2 * ty * ty) * s.width;
         // Four cells at a time go out as rows, one vector store per strip and output, after a
-        // 4 x 4 transpose (scalar stores per lane would cost half the kernel's time).
+        // 4 x 4 transpose. Stored lane by lane instead (nine scalar stores per cell), the kernel
+        // ran at 1.4-1.6 x the scalar one's speed against 1.6-1.7 x (bench/contact_bench).
         const int c = i % 4;
         _mm256_store_pd(tile[0][c], tx);
         _mm256_store_pd(tile[1][c], ty);
