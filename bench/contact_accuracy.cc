@@ -6,17 +6,24 @@
 //                                     elements across the shorter axis (default 20) and writes
 //                                     the extrapolation 2 F(2n) - F(n) (about 3 minutes for 20)
 //   contact_accuracy check FILE       FASTSIM's errors against FILE, per bound and grid
+//   contact_accuracy table FILE       solves the exact theory on the nodes of FASTSIM's exact
+//                                     correction (sim/contact/exact_correction.h) and writes
+//                                     them as C++ (sim/contact/exact_correction_table.inc;
+//                                     about 15 minutes on two cores)
 //
 // tests/data/exact_rolling/hertz_104.csv was written by `write` with n = 20; the unit tests read
 // it (tests/unit/contact_exact_test.cc) and solve some of its rows again.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "sim/contact/exact_correction.h"
 #include "sim/contact/exact_rolling.h"
 #include "sim/contact/fastsim.h"
 #include "sim/contact/kalker.h"
@@ -103,28 +110,99 @@ int Check(const char* path) {
   std::printf("%zu cases; force error |F - F_exact| / (mu N), spin moment error / (mu N c)\n",
               rows.size());
   const double count = static_cast<double>(rows.size());
-  for (TractionBound bound : {TractionBound::kParabolic, TractionBound::kElliptic}) {
-    for (int grid : {10, 20, 100}) {
-      const Fastsim fastsim(grid, grid);
-      double worst = 0, sum = 0, worst_mz = 0, sum_mz = 0;
-      for (const Row& r : rows) {
-        FastsimInput in = r.in;
-        in.bound = bound;
-        const FastsimTotals t = fastsim.CalcTotals(in);
-        const double mu_n = in.friction_coefficient * in.normal_force_n;
-        const double e = std::hypot(t.fx_n - r.fx_n, t.fy_n - r.fy_n) / mu_n;
-        const double e_mz = std::abs(t.mz_n_m - r.mz_n_m) / (mu_n * std::sqrt(in.a_m * in.b_m));
-        worst = std::max(worst, e);
-        sum += e;
-        worst_mz = std::max(worst_mz, e_mz);
-        sum_mz += e_mz;
+  for (FastsimCorrection correction : {FastsimCorrection::kNone, FastsimCorrection::kExact}) {
+    for (TractionBound bound : {TractionBound::kParabolic, TractionBound::kElliptic}) {
+      for (int grid : {10, 20, 100}) {
+        const Fastsim fastsim(grid, grid);
+        double worst = 0, sum = 0, worst_mz = 0, sum_mz = 0;
+        for (const Row& r : rows) {
+          FastsimInput in = r.in;
+          in.bound = bound;
+          in.correction = correction;
+          const FastsimTotals t = fastsim.CalcTotals(in);
+          const double mu_n = in.friction_coefficient * in.normal_force_n;
+          const double e = std::hypot(t.fx_n - r.fx_n, t.fy_n - r.fy_n) / mu_n;
+          const double e_mz = std::abs(t.mz_n_m - r.mz_n_m) / (mu_n * std::sqrt(in.a_m * in.b_m));
+          worst = std::max(worst, e);
+          sum += e;
+          worst_mz = std::max(worst_mz, e_mz);
+          sum_mz += e_mz;
+        }
+        std::printf(
+            "%-9s %-9s %3d x %-3d  force: worst %.4f mean %.4f   Mz: worst %.4f mean %.4f\n",
+            correction == FastsimCorrection::kExact ? "corrected" : "FASTSIM",
+            bound == TractionBound::kParabolic ? "parabolic" : "elliptic", grid, grid, worst,
+            sum / count, worst_mz, sum_mz / count);
       }
-      std::printf("%-9s %3d x %-3d  force: worst %.4f mean %.4f   Mz: worst %.4f mean %.4f\n",
-                  bound == TractionBound::kParabolic ? "parabolic" : "elliptic", grid, grid, worst,
-                  sum / count, worst_mz, sum_mz / count);
     }
   }
   return 0;
+}
+
+// Elements across the shorter axis, coarse grid of the extrapolation: 16 where the patch is
+// nearly round (cheap), 12 for the elongated shapes (their 2n grids have 25,000 elements or more).
+int TableGridOf(const CorrectionNode& node) { return node.shape == 2 || node.shape == 3 ? 16 : 12; }
+
+// The node that carries the same case: level 0 is no creepage at all, and at the poles (pure
+// spin) every azimuth is the same direction.
+int CanonicalNode(int index) {
+  CorrectionNode n = NodeOf(index);
+  if (n.level == 0) n.polar = 0;
+  if (n.polar == 0 || n.polar == kCorrectionPolar - 1) n.azimuth = 0;
+  return NodeIndex(n);
+}
+
+int Table(const char* path) {
+  std::vector<NormalisedTotals> totals(kCorrectionNodes);
+  std::vector<double> refinement(kCorrectionNodes, 0);
+  std::vector<int> todo;
+  for (int i = 0; i < kCorrectionNodes; ++i) {
+    if (CanonicalNode(i) == i && NodeOf(i).level > 0) todo.push_back(i);
+  }
+  std::atomic<size_t> next{0};
+  std::atomic<bool> failed{false};
+  auto work = [&] {
+    for (size_t k; (k = next.fetch_add(1)) < todo.size();) {
+      const int i = todo[k];
+      const CorrectionNode node = NodeOf(i);
+      const FastsimInput in = NodeCase(node);
+      const ExtrapolatedRolling r =
+          SolveExactRollingExtrapolated(in, SquareGrid(in.a_m, in.b_m, TableGridOf(node)));
+      if (!r.converged) failed = true;
+      const double mu_n = in.friction_coefficient * in.normal_force_n;
+      totals[static_cast<size_t>(i)] = {r.totals.fx_n / mu_n, r.totals.fy_n / mu_n,
+                                        r.totals.mz_n_m / (mu_n * std::sqrt(in.a_m * in.b_m))};
+      refinement[static_cast<size_t>(i)] = r.refinement;
+      if (k % 50 == 0) std::fprintf(stderr, "%zu/%zu\n", k, todo.size());
+    }
+  };
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work);
+  for (std::thread& t : pool) t.join();
+  if (failed) {
+    std::fprintf(stderr, "a node did not converge\n");
+    return 1;
+  }
+  std::ofstream out(path);
+  double worst = 0;
+  for (double r : refinement) worst = std::max(worst, r);
+  char line[160];
+  std::snprintf(line, sizeof line, "%.4f", worst);
+  out << "// Kalker's exact theory of steady rolling at the nodes of FASTSIM's exact correction\n"
+         "// (sim/contact/exact_correction.h), one {Fx / (mu N), Fy / (mu N), Mz / (mu N c)} per\n"
+         "// node in NodeOf's order. Written by `bench/contact_accuracy table`: each node solved "
+         "by\n"
+         "// sim/contact/exact_rolling.h on n and 2n square elements across the shorter axis\n"
+         "// (n = 16 at a/b = 0.707 and 1.414, else 12) and extrapolated, 2 F(2n) - F(n); the\n"
+         "// largest refinement step |F(2n) - F(n)| / (mu N) is "
+      << line << ".\n";
+  for (int i = 0; i < kCorrectionNodes; ++i) {
+    const NormalisedTotals& t = totals[static_cast<size_t>(CanonicalNode(i))];
+    std::snprintf(line, sizeof line, "{%.7g, %.7g, %.7g},\n", t.fx, t.fy, t.mz);
+    out << line;
+  }
+  return out ? 0 : 1;
 }
 
 }  // namespace
@@ -134,6 +212,7 @@ int main(int argc, char** argv) {
     return Write(argv[2], argc >= 4 ? std::atoi(argv[3]) : 20);
   }
   if (argc == 3 && std::string(argv[1]) == "check") return Check(argv[2]);
-  std::fprintf(stderr, "usage: contact_accuracy write FILE [n] | check FILE\n");
+  if (argc == 3 && std::string(argv[1]) == "table") return Table(argv[2]);
+  std::fprintf(stderr, "usage: contact_accuracy write FILE [n] | check FILE | table FILE\n");
   return 2;
 }

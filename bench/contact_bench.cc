@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include "jobspec/wheelset_contact.h"
+#include "sim/contact/exact_correction.h"
 #include "sim/contact/fastsim.h"
 #include "sim/contact/hertz.h"
 #include "sim/contact/kalker.h"
@@ -62,6 +63,44 @@ void BM_FastsimTotals(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_FastsimTotals)->ArgsProduct({{10, 20, 40}, {0, 1}});
+
+// The same with the totals corrected to the exact theory (sim/contact/exact_correction.h): the
+// correction's own cost is the difference to BM_FastsimTotals and BM_FastsimField.
+void BM_FastsimTotalsExact(benchmark::State& state) {
+  const Fastsim fastsim = MakeFastsim(state);
+  FastsimInput in = TreadCase();
+  in.correction = FastsimCorrection::kExact;
+  benchmark::DoNotOptimize(fastsim.CalcTotals(in));  // the grid's correction made before timing
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(fastsim.CalcTotals(in));
+    in.creep_y = -in.creep_y;
+  }
+}
+BENCHMARK(BM_FastsimTotalsExact)->ArgsProduct({{10, 20}, {0}});
+
+void BM_FastsimFieldExact(benchmark::State& state) {
+  const Fastsim fastsim = MakeFastsim(state);
+  FastsimField field(fastsim.nx(), fastsim.ny());
+  FastsimInput in = TreadCase();
+  in.correction = FastsimCorrection::kExact;
+  fastsim.CalcField(in, &field);
+  for (auto _ : state) {
+    fastsim.CalcField(in, &field);
+    benchmark::DoNotOptimize(field.work_local_n);
+    in.creep_y = -in.creep_y;
+  }
+}
+BENCHMARK(BM_FastsimFieldExact)->ArgsProduct({{20}, {0}});
+
+// Making one grid's correction: FASTSIM on every node of the table.
+void BM_ExactCorrectionMade(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    const ExactCorrection made(n, n, TractionBound::kParabolic);
+    benchmark::DoNotOptimize(made.AtNode(kCorrectionNodes - 1));
+  }
+}
+BENCHMARK(BM_ExactCorrectionMade)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond);
 
 void BM_FastsimFullSlip(benchmark::State& state) {
   const Fastsim fastsim = MakeFastsim(state);

@@ -21,6 +21,7 @@ struct ContactOptions {
   contact::ContactCase c;
   std::string grid = "20x20";
   std::string bound = "parabolic";
+  std::string creep_model = "exact";
   double contact_angle_deg = 0;
   bool json = false;
   std::string map_path;
@@ -86,6 +87,8 @@ void RunContact(const ContactOptions& o) {
   }
   c.bound = o.bound == "elliptic" ? contact::TractionBound::kElliptic
                                   : contact::TractionBound::kParabolic;
+  c.correction = o.creep_model == "fastsim" ? contact::FastsimCorrection::kNone
+                                            : contact::FastsimCorrection::kExact;
   if (!(std::abs(o.contact_angle_deg) < 85.9)) {  // 1.5 rad, as ValidateContactCase
     throw CommandError{kExitUsage, "--contact-angle-deg: must be within +/-85.9 deg (got " +
                                        std::to_string(o.contact_angle_deg) + ")"};
@@ -147,6 +150,11 @@ void RegisterContactCommand(CLI::App& app) {
   cmd->add_option("--bound", o->bound,
                   "traction bound: parabolic (Kalker's FASTSIM) or elliptic (mu x Hertz pressure)")
       ->check(CLI::IsMember({"parabolic", "elliptic"}))
+      ->capture_default_str();
+  cmd->add_option("--creep-model", o->creep_model,
+                  "exact (FASTSIM's totals corrected to Kalker's exact theory) or fastsim (as "
+                  "the thesis)")
+      ->check(CLI::IsMember({"exact", "fastsim"}))
       ->capture_default_str();
   cmd->add_option("--a-m", o->c.a_m, "semi-axis in the rolling direction (m)");
   cmd->add_option("--b-m", o->c.b_m, "lateral semi-axis (m)");

@@ -76,7 +76,10 @@ nlohmann::json SummaryJson(const wheelwear::v1::Result& r, const simulation::Cas
         {"time_step_s", c.dynamics.time_step_s},
         {"geometry_refresh_interval_s", c.geometry_refresh_interval_s},
         {"contact_patches_per_wheel", c.vehicle.max_patches_per_wheel},
-        {"contact_model", c.vehicle.non_hertz ? "kik-piotrowski" : "hertz"}}},
+        {"contact_model", c.vehicle.non_hertz ? "kik-piotrowski" : "hertz"},
+        {"creep_force_model", c.vehicle.fastsim_correction == contact::FastsimCorrection::kExact
+                                  ? "fastsim-exact"
+                                  : "fastsim"}}},
       {"dynamics",
        {{"max_abs_lateral_m",
          {{"front", r.max_abs_lateral_front_m()}, {"rear", r.max_abs_lateral_rear_m()}}},

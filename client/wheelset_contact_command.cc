@@ -27,6 +27,7 @@ struct WheelsetContactOptions : WheelsetOptions {
       poisson;
   double shift_m = 0, yaw_rad = 0, vertical_load_n = 0, speed_m_per_s = 0;
   std::string contact_model = "hertz";
+  std::string creep_model = "exact";
   std::string format = "text";
 };
 
@@ -72,6 +73,8 @@ v1::EvaluateWheelsetContactRequest Request(const WheelsetContactOptions& o) {
   if (o.mu) r.set_friction_coefficient(*o.mu);
   if (o.shear_modulus_pa) r.set_shear_modulus_pa(*o.shear_modulus_pa);
   if (o.poisson) r.set_poisson_ratio(*o.poisson);
+  r.set_creep_force_model(o.creep_model == "fastsim" ? v1::CREEP_FORCE_MODEL_FASTSIM
+                                                     : v1::CREEP_FORCE_MODEL_FASTSIM_EXACT);
   r.set_contact_model(o.contact_model == "kik-piotrowski" ? v1::CONTACT_MODEL_KIK_PIOTROWSKI
                                                           : v1::CONTACT_MODEL_HERTZ);
   return r;
@@ -153,6 +156,11 @@ void RegisterWheelsetContactCommand(CLI::App& app, const GlobalOptions& global) 
   cmd->add_option("--contact-model", o->contact_model,
                   "hertz, or kik-piotrowski (non-Hertzian patches from the profiles' separation)")
       ->check(CLI::IsMember({"hertz", "kik-piotrowski"}))
+      ->capture_default_str();
+  cmd->add_option("--creep-model", o->creep_model,
+                  "exact (FASTSIM's totals corrected to Kalker's exact theory) or fastsim (as "
+                  "the thesis)")
+      ->check(CLI::IsMember({"exact", "fastsim"}))
       ->capture_default_str();
   cmd->add_option("--format", o->format, "text or json")
       ->check(CLI::IsMember({"text", "json"}))

@@ -333,6 +333,23 @@ std::optional<std::string> ToLife(const wheelwear::v1::JobSpec& spec, const Prof
 
 }  // namespace
 
+std::optional<std::string> ToFastsimCorrection(wheelwear::v1::CreepForceModel model,
+                                               const std::string& field,
+                                               contact::FastsimCorrection* out) {
+  switch (model) {
+    case wheelwear::v1::CREEP_FORCE_MODEL_UNSPECIFIED:
+    case wheelwear::v1::CREEP_FORCE_MODEL_FASTSIM_EXACT:
+      *out = contact::FastsimCorrection::kExact;
+      return std::nullopt;
+    case wheelwear::v1::CREEP_FORCE_MODEL_FASTSIM:
+      *out = contact::FastsimCorrection::kNone;
+      return std::nullopt;
+    default:
+      return FieldError(
+          field, "must be CREEP_FORCE_MODEL_FASTSIM or CREEP_FORCE_MODEL_FASTSIM_EXACT", model);
+  }
+}
+
 std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const ProfileLookup& lookup,
                                   simulation::Case* out) {
   simulation::Case c;
@@ -400,6 +417,10 @@ std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const Prof
   }
   if (spec.contact_patches_per_wheel() > 0) {
     c.vehicle.max_patches_per_wheel = static_cast<int>(spec.contact_patches_per_wheel());
+  }
+  if (auto e = ToFastsimCorrection(spec.creep_force_model(), "creep_force_model",
+                                   &c.vehicle.fastsim_correction)) {
+    return e;
   }
   if (!wheelwear::v1::ContactModel_IsValid(spec.contact_model())) {
     return FieldError("contact_model",

@@ -69,6 +69,12 @@ std::optional<std::string> ToTrackSetup(const wheelwear::v1::TrackGeometry& g,
 std::optional<std::string> InlineCaseFiles(const std::string& case_dir,
                                            wheelwear::v1::JobSpec* spec);
 
+// The API's creep-force model as FASTSIM's correction (unset: the exact theory's); else
+// "`field`: reason (got value)".
+std::optional<std::string> ToFastsimCorrection(wheelwear::v1::CreepForceModel model,
+                                               const std::string& field,
+                                               contact::FastsimCorrection* out);
+
 // Validates and converts. Empty on success; else "field.path: reason (got value)".
 std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const ProfileLookup& lookup,
                                   simulation::Case* out);

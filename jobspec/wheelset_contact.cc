@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "jobspec/jobspec.h"
 #include "sim/contact/fastsim.h"
 #include "sim/contact/kik_piotrowski.h"
 #include "sim/core/constants.h"
@@ -47,6 +48,7 @@ struct Wheel {
 struct Material {
   double youngs_pa = 0, poisson = 0, shear_pa = 0, mu = 0;
   double rolling_rate_per_m = 0;  // Omega / V, for the non-Hertzian strips' own creepages
+  contact::FastsimCorrection correction = contact::FastsimCorrection::kExact;
 };
 
 // FASTSIM's input but the patch: load, friction, creepages and material.
@@ -59,6 +61,7 @@ contact::FastsimInput Rolling(const Material& m, const vehicle::Creepages& creep
   in.spin_per_m = creep.spin_per_m;
   in.shear_modulus_pa = m.shear_pa;
   in.poisson_ratio = m.poisson;
+  in.correction = m.correction;
   return in;
 }
 
@@ -302,6 +305,9 @@ std::optional<std::string> EvaluateWheelsetContact(const v1::EvaluateWheelsetCon
                  "must be a ContactModel: UNSPECIFIED, HERTZ or KIK_PIOTROWSKI", r.contact_model()),
        }) {
     if (e) return e;
+  }
+  if (auto e = ToFastsimCorrection(r.creep_force_model(), "creep_force_model", &m.correction)) {
+    return e;
   }
   std::array<profile::Profile, 4> p;
   if (auto e = ResolveWheelsetProfiles(r.left_wheel(), r.right_wheel(), r.left_rail(),

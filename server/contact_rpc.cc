@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 
+#include "jobspec/jobspec.h"
 #include "sim/contact/evaluate.h"
 #include "sim/geometry/wheelset_geometry.h"
 
@@ -25,6 +26,10 @@ grpc::Status EvaluateContact(const wheelwear::v1::EvaluateContactRequest& reques
   c.bound = request.bound() == wheelwear::v1::TRACTION_BOUND_ELLIPTIC
                 ? contact::TractionBound::kElliptic
                 : contact::TractionBound::kParabolic;
+  if (auto error = jobspec::ToFastsimCorrection(request.creep_force_model(), "creep_force_model",
+                                                &c.correction)) {
+    return {grpc::StatusCode::INVALID_ARGUMENT, *error};
+  }
   if (request.has_ellipse()) {
     c.a_m = request.ellipse().a_m();
     c.b_m = request.ellipse().b_m();

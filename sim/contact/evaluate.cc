@@ -105,6 +105,7 @@ FastsimInput RollingOf(const ContactCase& c, const ContactEvaluation& e) {
   in.shear_modulus_pa = c.shear_modulus_pa;
   in.poisson_ratio = c.poisson_ratio;
   in.bound = c.bound;
+  in.correction = c.correction;
   return in;
 }
 

@@ -24,6 +24,7 @@ struct ContactCase {
   int grid_nx = 20;
   int grid_ny = 20;
   TractionBound bound = TractionBound::kParabolic;
+  FastsimCorrection correction = FastsimCorrection::kExact;
 
   // Either the semi-axes, or the Hertz data (then E = 2 G (1 + nu), both bodies alike).
   std::optional<double> a_m;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "sim/contact/exact_correction.h"
+
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define WHEELWEAR_FASTSIM_AVX2 1
 #include <immintrin.h>
@@ -526,20 +528,28 @@ Flexibilities CalcFlexibilities(double a, double b, double poisson, double g_mod
   return f;
 }
 
-// FASTSIM on `patch` with the flexibilities of the ellipse (a, b), its global work (4.7) and, with
-// the local outputs, K-hat (4.12).
+// FASTSIM on `patch` with the flexibilities of the ellipse of `rolling` (its semi-axes, load,
+// friction, material and creepages), its global work (4.7), the exact correction where `rolling`
+// asks for it and, with the local outputs, K-hat (4.12).
 template <bool kLocal, typename Patch>
-FastsimTotals Run(const Patch& patch, double a, double b, double xi, double eta, double phi,
-                  double shear_modulus_pa, double poisson, int nx, int ny, bool vector,
+FastsimTotals Run(const Patch& patch, const FastsimInput& rolling, int nx, int ny, bool vector,
                   FastsimField* field) {
-  const Flexibilities f = CalcFlexibilities(a, b, poisson, shear_modulus_pa);
+  const double xi = rolling.creep_x, eta = rolling.creep_y, phi = rolling.spin_per_m;
+  const Flexibilities f =
+      CalcFlexibilities(rolling.a_m, rolling.b_m, rolling.poisson_ratio, rolling.shear_modulus_pa);
   FastsimTotals t =
       Kernel<kLocal>(patch, nx, ny, f.l1, f.l2, xi / f.l1, eta / f.l2, phi / f.l3, field, vector);
   t.work_global_n = -(t.fx_n * xi + t.fy_n * eta + t.mz_n_m * phi);
+  if (rolling.correction == FastsimCorrection::kExact) {
+    t = ExactCorrection::For(nx, ny, rolling.bound).Corrected(t, rolling, f.c);
+  }
   if constexpr (kLocal) {
     field->totals = t;
     field->coefficients = f.c;
-    field->k_hat = field->work_local_n > 0 ? t.work_global_n / field->work_local_n : 1.0;
+    // Not below 0: the exact theory's global work is never negative, an interpolated one
+    // could be by a rounding's worth where the creepages vanish.
+    field->k_hat =
+        field->work_local_n > 0 ? std::max(0.0, t.work_global_n) / field->work_local_n : 1.0;
   }
   return t;
 }
@@ -547,17 +557,28 @@ FastsimTotals Run(const Patch& patch, double a, double b, double xi, double eta,
 template <bool kLocal>
 FastsimTotals EllipseKernel(const FastsimInput& in, int nx, int ny, bool vector,
                             FastsimField* field) {
-  return Run<kLocal>(EllipsePatch(in, ny), in.a_m, in.b_m, in.creep_x, in.creep_y, in.spin_per_m,
-                     in.shear_modulus_pa, in.poisson_ratio, nx, ny, vector, field);
+  return Run<kLocal>(EllipsePatch(in, ny), in, nx, ny, vector, field);
+}
+
+// The ellipse a strip patch stands for, for its flexibilities: its equivalent semi-axes.
+FastsimInput EquivalentRolling(const StripPatchInput& in) {
+  FastsimInput r;
+  r.a_m = in.patch->equivalent_a_m;
+  r.b_m = in.patch->equivalent_b_m;
+  r.friction_coefficient = in.friction_coefficient;
+  r.creep_x = in.creep_x;
+  r.creep_y = in.creep_y;
+  r.spin_per_m = in.spin_per_m;
+  r.shear_modulus_pa = in.shear_modulus_pa;
+  r.poisson_ratio = in.poisson_ratio;
+  return r;
 }
 
 template <bool kLocal>
 FastsimTotals StripKernel(const StripPatchInput& in, int nx, int ny, bool vector,
                           FastsimField* field) {
-  const StripPatch& p = *in.patch;
-  return Run<kLocal>(GivenStrips(p, in.friction_coefficient, in.rolling_rate_per_m),
-                     p.equivalent_a_m, p.equivalent_b_m, in.creep_x, in.creep_y, in.spin_per_m,
-                     in.shear_modulus_pa, in.poisson_ratio, nx, ny, vector, field);
+  return Run<kLocal>(GivenStrips(*in.patch, in.friction_coefficient, in.rolling_rate_per_m),
+                     EquivalentRolling(in), nx, ny, vector, field);
 }
 
 }  // namespace

@@ -34,6 +34,11 @@ enum class TractionBound {
   kElliptic,   // mu times the Hertz pressure 3N/(2 pi a b) sqrt(1 - x^2/a^2 - y^2/b^2)
 };
 
+// FASTSIM as Kalker wrote it (the thesis' three flexibilities), or with its totals corrected to
+// Kalker's exact theory (sim/contact/exact_correction.h): the forces and spin moment the exact
+// theory gives, and the local work scaled to their global work by K-hat.
+enum class FastsimCorrection { kNone, kExact };
+
 struct FastsimInput {
   double a_m = 0;  // semi-axis in the rolling direction
   double b_m = 0;  // lateral semi-axis
@@ -45,6 +50,7 @@ struct FastsimInput {
   double shear_modulus_pa = 0;
   double poisson_ratio = 0.3;
   TractionBound bound = TractionBound::kParabolic;
+  FastsimCorrection correction = FastsimCorrection::kNone;
 };
 
 struct FastsimTotals {
@@ -77,7 +83,9 @@ struct FastsimField {
   FastsimTotals totals;
   KalkerCoefficients coefficients;
   double work_local_n = 0;  // sum of work_n (4.10)
-  double k_hat = 1;         // work_global_n / work_local_n (4.12); 1 without slip
+  // work_global_n / work_local_n (4.12); 1 without slip. With the exact correction the global
+  // work is the corrected forces', so that the local work times K-hat adds up to it.
+  double k_hat = 1;
   double slip_area_fraction = 0;
 };
 
@@ -113,6 +121,8 @@ struct StripPatchInput {
   // rolling_radius_offset_m, strip j's creepage is creep_x - rolling_rate_per_m * offset_j
   // (xi = (V - Omega r) / V). 0: one creepage for the whole patch.
   double rolling_rate_per_m = 0;
+  // No exact correction here: its table is of Hertzian patches (docs/model.md, "FASTSIM
+  // corrected to the exact theory").
 };
 
 // The rolling of `in` (friction, creepages, material) on `patch` instead of in's ellipse.

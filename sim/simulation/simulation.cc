@@ -74,6 +74,7 @@ class WearProcess {
     in.spin_per_m = wc.spin_per_m;
     in.shear_modulus_pa = c_.vehicle.material.shear_modulus_pa();
     in.poisson_ratio = c_.vehicle.material.poisson_ratio;
+    in.correction = c_.vehicle.fastsim_correction;
     if (wc.kp_a != nullptr) {
       // The non-Hertzian patch at the wear grid, its own pressure carrying the wear and reading
       // Archard's map.

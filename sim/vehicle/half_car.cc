@@ -173,6 +173,7 @@ void HalfCarModel::EvaluateWheel(const geometry::PatchLookup& p, double normal_f
   in.spin_per_m = c->spin_per_m;
   in.shear_modulus_pa = setup_.material.shear_modulus_pa();
   in.poisson_ratio = setup_.material.poisson_ratio;
+  in.correction = setup_.fastsim_correction;
   contact::FastsimTotals t;
   if (setup_.non_hertz && p.kp_a != nullptr) {
     // The rows' non-Hertzian patches blended and scaled to the load (docs/model.md,

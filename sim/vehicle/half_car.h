@@ -153,6 +153,9 @@ struct HalfCarSetup {
   ContactMaterial material;
   int fastsim_nx = 10;  // the forces' grid at every stage
   int fastsim_ny = 10;
+  // FASTSIM's totals corrected to Kalker's exact theory (sim/contact/exact_correction.h), or as
+  // the thesis ran it (kNone, its presets).
+  contact::FastsimCorrection fastsim_correction = contact::FastsimCorrection::kExact;
   double flange_contact_angle_rad = constants::kFlangeContactAngle_rad;
   // The patches each wheel carries (docs/model.md, "Several patches per wheel"), the closest
   // first; 1 is the thesis' one point per wheel, interpolated between the table's closest points

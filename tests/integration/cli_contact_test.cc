@@ -148,6 +148,41 @@ TEST(CliContact, ExactTheoryBesideFastsim) {
   EXPECT_THAT(t.out, HasSubstr("exact theory"));
 }
 
+// Lateral creepage against spin, where FASTSIM is worst (docs/model.md, "FASTSIM against the
+// exact theory": a/b = 1, eta and phi at half their saturating values, opposed): the default
+// creep model, corrected to the exact theory, comes within 0.02 mu N of the exact solution
+// `--exact` makes beside it (measured 0.003); `--creep-model fastsim` is FASTSIM as the thesis
+// ran it, twice the exact lateral force (0.10 mu N off).
+TEST(CliContact, TheCreepModelCorrectsFastsimToTheExactTheory) {
+  auto error = [](const std::string& model) {
+    const auto r = Contact({"--normal-force-n",
+                            "80000",
+                            "--mu",
+                            "0.3",
+                            "--a-m",
+                            "0.006",
+                            "--b-m",
+                            "0.006",
+                            "--shear-modulus-pa",
+                            "8.2e10",
+                            "--poisson",
+                            "0.28",
+                            "--creep-y",
+                            "0.0034",
+                            "--spin-per-m",
+                            "-1.35",
+                            "--creep-model",
+                            model,
+                            "--exact",
+                            "12",
+                            "--json"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(r.out)["exact"]["fastsim_force_error"].get<double>();
+  };
+  EXPECT_LT(error("exact"), 0.02);
+  EXPECT_GT(error("fastsim"), 0.05);
+}
+
 struct BadCase {
   std::vector<std::string> args;
   std::string message;
@@ -192,6 +227,9 @@ INSTANTIATE_TEST_SUITE_P(
             "poisson_ratio"},
         BadCase{{"--normal-force-n", "5000", "--a-m", "0.005", "--b-m", "0.005", "--bound", "box"},
                 "--bound"},
+        BadCase{{"--normal-force-n", "5000", "--a-m", "0.005", "--b-m", "0.005", "--creep-model",
+                 "polach"},
+                "--creep-model"},
         BadCase{{"--normal-force-n", "5000", "--rolling-radius-m", "0.42",
                  "--wheel-transverse-radius-m", "-0.2", "--rail-transverse-radius-m", "0.3"},
                 "conformal or concave contact"},

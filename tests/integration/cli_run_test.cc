@@ -105,6 +105,7 @@ TEST(CliRun, WearRunWritesWheelsProfilesAndPlots) {
   EXPECT_EQ(s["status"], "completed");
   EXPECT_NEAR(s["distance_m"].get<double>(), 1.5 * 20.1168, 1e-6);
   EXPECT_EQ(s["case"]["geometry_refresh_interval_s"].get<double>(), 0.0);
+  EXPECT_EQ(s["case"]["creep_force_model"], "fastsim");  // the thesis preset's
   int changes = 0;
   for (const char* w : {"LF", "RF", "LR", "RR"}) {
     ASSERT_TRUE(s["wheels"].contains(w)) << w;
@@ -217,6 +218,7 @@ TEST(CliRun, RouteCaseRunsTheRouteAndReportsItsSegments) {
   const auto s = nlohmann::json::parse(Slurp(out / "summary.json"));
   EXPECT_NEAR(s["distance_m"].get<double>(), 80.0, 0.1);
   EXPECT_EQ(s["case"]["route"], "test line");
+  EXPECT_EQ(s["case"]["creep_force_model"], "fastsim-exact");  // a case's default
   ASSERT_EQ(s["segments"].size(), 2u);
   const auto& curve = s["segments"][1];
   EXPECT_EQ(curve["direction"], "right");

@@ -239,6 +239,14 @@ TEST_F(DaemonTest, EvaluateContactRejectsBadInputNamingTheField) {
     EXPECT_THAT(s.error_message(), HasSubstr("normal_force_n"));
   }
   request.set_normal_force_n(5e4);
+  request.set_creep_force_model(static_cast<wheelwear::v1::CreepForceModel>(9));
+  {
+    grpc::ClientContext context;
+    const grpc::Status s = stub->EvaluateContact(&context, request, &response);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_THAT(s.error_message(), HasSubstr("creep_force_model: must be CREEP_FORCE_MODEL_"));
+  }
+  request.set_creep_force_model(wheelwear::v1::CREEP_FORCE_MODEL_UNSPECIFIED);
   request.mutable_hertz()->set_rolling_radius_m(0.42);
   request.mutable_hertz()->set_wheel_transverse_radius_m(-0.2);
   request.mutable_hertz()->set_rail_transverse_radius_m(0.3);

@@ -583,6 +583,11 @@ TEST_F(JobsTest, RefusesOutOfRangeEnumsHostileSizesAndNamesTheRightValue) {
   grid.mutable_spec()->set_fastsim_grid_nx(100000);
   EXPECT_THAT(refused(grid).error_message(),
               HasSubstr("spec.fastsim_grid_nx: must be at most 100 (got 100000)"));
+  v1::SubmitJobRequest creep = request;
+  creep.mutable_spec()->set_creep_force_model(static_cast<v1::CreepForceModel>(5));
+  EXPECT_THAT(refused(creep).error_message(),
+              HasSubstr("spec.creep_force_model: must be CREEP_FORCE_MODEL_FASTSIM or "
+                        "CREEP_FORCE_MODEL_FASTSIM_EXACT (got 5)"));
   v1::SubmitJobRequest wavelength = request;
   wavelength.mutable_spec()->mutable_track()->set_max_wavelength_m(1e12);
   EXPECT_THAT(refused(wavelength).error_message(),

@@ -8,6 +8,8 @@ wheelwear_add_test(contact_hertz_test SOURCES contact_hertz_test.cc LIBS wheelwe
 wheelwear_add_test(contact_kalker_test SOURCES contact_kalker_test.cc LIBS wheelwear_sim LABELS unit)
 wheelwear_add_test(contact_fastsim_test SOURCES contact_fastsim_test.cc LIBS wheelwear_sim LABELS unit)
 wheelwear_add_test(contact_exact_test SOURCES contact_exact_test.cc LIBS wheelwear_sim LABELS unit)
+wheelwear_add_test(contact_exact_correction_test SOURCES contact_exact_correction_test.cc LIBS wheelwear_sim
+  LABELS unit)
 wheelwear_add_test(kik_piotrowski_test SOURCES kik_piotrowski_test.cc LIBS wheelwear_sim LABELS unit)
 wheelwear_add_test(profile_test SOURCES profile_test.cc LIBS wheelwear_sim LABELS unit)
 wheelwear_add_test(route_test SOURCES route_test.cc LIBS wheelwear_sim LABELS unit)

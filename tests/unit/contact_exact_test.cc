@@ -202,9 +202,9 @@ TEST(ExactRollingTable, HoldsTheSolversExtrapolatedForces) {
 // FASTSIM's force error |F - F_exact| / (mu N) over the 104 cases, with the parabolic bound at
 // the dynamics' grid (10 x 10) and the wear's (20 x 20). Measured (docs/model.md, "FASTSIM
 // against the exact theory"): worst 0.173 and mean 0.046 at 10 x 10, 0.147 and 0.039 at
-// 20 x 20; issue 23's goal, at worst
-// 0.04 and on average 0.01, is not met. These bounds hold the measured accuracy, so that a
-// change that makes FASTSIM worse fails here.
+// 20 x 20. FASTSIM alone does not meet issue 23's goal (at worst 0.04 and on average 0.01);
+// corrected to the exact theory it does (contact_exact_correction_test.cc). These bounds hold
+// FASTSIM's own measured accuracy, so that a change that makes it worse fails here.
 TEST(ExactRollingTable, BoundsFastsimsErrors) {
   const std::vector<ExactRollingRow> rows = Table();
   ASSERT_EQ(rows.size(), 104u);

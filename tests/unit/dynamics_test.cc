@@ -683,8 +683,12 @@ TEST(HalfCar, SameCaseAndSeedGiveIdenticalHistories) {
 }
 
 // The slider's non-smooth law must not make the results depend on the step more than the
-// method allows: halving the step from 1 ms shrinks the difference to a reference run of 0.125 ms,
-// and the 1 ms run is already within 2% of the reference's range of lateral motion.
+// method allows: halving the step from 1 ms shrinks the difference to a reference run of
+// 0.125 ms at least twice (measured 14 x), and the 1 ms run is already within 2 % of the
+// reference's range of lateral motion. Below 0.5 ms the difference sits at a floor, about
+// 2e-5 of the range, instead of shrinking on: the slider's Coulomb law and the creep forces'
+// exact correction (piecewise linear in the creepages, sim/contact/exact_correction.h) make the
+// right-hand side non-smooth. The floor is held to 5e-5 of the range.
 TEST(HalfCar, StepRefinementConvergesDespiteTheSlider) {
   auto run_with = [](double dt) {
     Rig rig(20.1168, 1.0, 5, 3);
@@ -709,9 +713,13 @@ TEST(HalfCar, StepRefinementConvergesDespiteTheSlider) {
     ASSERT_EQ(y.size(), ref.size());
     double err = 0;
     for (size_t i = 0; i < y.size(); ++i) err = std::max(err, std::abs(y[i] - ref[i]));
-    EXPECT_LT(err, prev) << dt;
     if (dt == 1e-3) {
       EXPECT_LT(err, 0.02 * range);
+    } else {
+      EXPECT_LT(err, std::max(0.5 * prev, 5e-5 * range)) << dt;
+    }
+    if (dt == 5e-4) {
+      EXPECT_LT(err, 0.5 * prev);
     }
     prev = err;
   }

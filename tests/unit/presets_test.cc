@@ -37,7 +37,9 @@ double FrontFlangeFraction(wheelwear::v1::JobSpec spec, double amplitude_multipl
   return r.summary.flange_contact_time_fraction_front;
 }
 
-// Every preset reads the spectrum as the thesis' runs show it (docs/model.md, "Track").
+// Every preset reads the spectrum as the thesis' runs show it (docs/model.md, "Track"), and runs
+// the thesis' contact: one point per wheel and FASTSIM as Kalker wrote it, not corrected to the
+// exact theory (docs/model.md, "FASTSIM corrected to the exact theory").
 TEST(Presets, EveryPresetReadsTheAlignmentAsTheThesisRuns) {
   int n = 0;
   for (const auto& entry : std::filesystem::directory_iterator(kPresets)) {
@@ -45,6 +47,10 @@ TEST(Presets, EveryPresetReadsTheAlignmentAsTheThesisRuns) {
     const auto spec = Preset(entry.path().stem().string());
     EXPECT_EQ(spec.track().alignment_scale(), wheelwear::v1::ALIGNMENT_SCALE_THESIS_RUNS)
         << entry.path();
+    EXPECT_EQ(spec.contact_patches_per_wheel(), 1u) << entry.path();
+    Case c;
+    ASSERT_EQ(jobspec::ToCase(spec, jobspec::BuiltinProfiles(), &c), std::nullopt) << entry.path();
+    EXPECT_EQ(c.vehicle.fastsim_correction, contact::FastsimCorrection::kNone) << entry.path();
     ++n;
   }
   EXPECT_EQ(n, 11);  // the nine of Fig. 38 and the two dynamics-only cases

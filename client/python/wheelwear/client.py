@@ -768,7 +768,7 @@ class Client:
         patches with their loads, creepages and creep forces. Profiles are names the daemon knows
         (built-in or stored); `contact_model` is "hertz" or "kik-piotrowski"; `options` are the
         request's other fields (track, flange_back_y_m, profile_smoothing_m, pitch_rate_rad_per_s,
-        friction_coefficient, shear_modulus_pa, poisson_ratio)."""
+        friction_coefficient, shear_modulus_pa, poisson_ratio, creep_force_model)."""
         models = {
             "hertz": contact_pb2.CONTACT_MODEL_HERTZ,
             "kik-piotrowski": contact_pb2.CONTACT_MODEL_KIK_PIOTROWSKI,

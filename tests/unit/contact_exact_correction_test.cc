@@ -1,0 +1,203 @@
+// FASTSIM corrected to Kalker's exact theory (sim/contact/exact_correction.h), against the
+// exact theory itself: on cases that are not the table's nodes (the held-out reference table
+// tests/data/exact_rolling/hertz_104.csv, a/b 0.5, 1, 2, 5 where the nodes are at
+// 2^(k - 2.5)), at its nodes solved again, in the full-slip limit, under the symmetries of
+// rolling, and with the local work consistent with the corrected totals.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sim/contact/exact_correction.h"
+#include "sim/contact/exact_rolling.h"
+#include "sim/contact/fastsim.h"
+#include "sim/contact/kalker.h"
+#include "tests/support/test_data.h"
+#include "tests/unit/exact_rolling_table.h"
+
+namespace wheelwear::contact {
+namespace {
+
+double MuN(const FastsimInput& in) { return in.friction_coefficient * in.normal_force_n; }
+
+// A steel patch (G = 80 GPa, nu = 0.3) with no creepage yet.
+FastsimInput Patch(double a_m, double b_m, double normal_force_n, double mu) {
+  FastsimInput in;
+  in.a_m = a_m;
+  in.b_m = b_m;
+  in.normal_force_n = normal_force_n;
+  in.friction_coefficient = mu;
+  in.shear_modulus_pa = 80e9;
+  in.poisson_ratio = 0.3;
+  return in;
+}
+
+FastsimInput Corrected(FastsimInput in, TractionBound bound = TractionBound::kParabolic) {
+  in.bound = bound;
+  in.correction = FastsimCorrection::kExact;
+  return in;
+}
+
+// Issue 23's goal: against the exact theory, at worst 0.04 mu N and on average 0.01, with the
+// default (parabolic) bound, on the 104 held-out cases; the elliptic bound and the dynamics'
+// grid too. None of the cases is a node: the shapes lie halfway between nodes (in ln a/b).
+TEST(ExactCorrection, MeetsTheGoalOnTheHeldOutCases) {
+  const std::vector<ExactRollingRow> rows =
+      ReadExactRollingTable(testing::DataFile("exact_rolling/hertz_104.csv"));
+  ASSERT_EQ(rows.size(), 104u);
+  for (TractionBound bound : {TractionBound::kParabolic, TractionBound::kElliptic}) {
+    for (int grid : {10, 20}) {
+      const Fastsim fastsim(grid, grid);
+      double worst = 0, sum = 0, worst_mz = 0;
+      for (const ExactRollingRow& row : rows) {
+        const FastsimTotals t = fastsim.CalcTotals(Corrected(row.in, bound));
+        const double mu_n = MuN(row.in);
+        const double e = std::hypot(t.fx_n - row.fx_n, t.fy_n - row.fy_n) / mu_n;
+        worst = std::max(worst, e);
+        sum += e;
+        worst_mz = std::max(worst_mz, std::abs(t.mz_n_m - row.mz_n_m) /
+                                          (mu_n * std::sqrt(row.in.a_m * row.in.b_m)));
+      }
+      const std::string name =
+          std::string(bound == TractionBound::kParabolic ? "parabolic" : "elliptic") + "_" +
+          std::to_string(grid);
+      RecordProperty(name + "_worst", std::to_string(worst));
+      RecordProperty(name + "_mean", std::to_string(sum / 104));
+      RecordProperty(name + "_mz_worst", std::to_string(worst_mz));
+      EXPECT_LE(worst, 0.04) << name;
+      EXPECT_LE(sum / 104, 0.01) << name;
+      EXPECT_LE(worst_mz, 0.04) << name;
+    }
+  }
+}
+
+// The compiled table is the solver's: three nodes (round shapes, where a solve is cheap; a
+// partial-slip one with spin, a combined one, a near-full-slip one) solved again as
+// `bench/contact_accuracy table` solved them, n = 16.
+TEST(ExactCorrection, TableHoldsTheSolversNodes) {
+  for (int level : {3, 6, 9}) {
+    // a/b = 1.414, polar 60 / 120 / 150 deg, azimuth 30 / 45 / 75 deg.
+    const CorrectionNode node{3, level, level == 3 ? 4 : level == 6 ? 8 : 10, level == 6 ? 3 : 2};
+    const int index = NodeIndex(node);
+    ASSERT_EQ(NodeOf(index).level, level);
+    ASSERT_EQ(NodeOf(index).polar, node.polar);
+    const FastsimInput in = NodeCase(node);
+    const ExtrapolatedRolling r = SolveExactRollingExtrapolated(in, SquareGrid(in.a_m, in.b_m, 16));
+    ASSERT_TRUE(r.converged);
+    const NormalisedTotals& stored = ExactNodeTotals()[index];
+    const double mu_n = MuN(in), c = std::sqrt(in.a_m * in.b_m);
+    EXPECT_NEAR(r.totals.fx_n / mu_n, stored.fx, 1e-6) << level;
+    EXPECT_NEAR(r.totals.fy_n / mu_n, stored.fy, 1e-6) << level;
+    EXPECT_NEAR(r.totals.mz_n_m / (mu_n * c), stored.mz, 1e-6) << level;
+  }
+}
+
+// At a node the corrected FASTSIM is the exact theory, on any grid, and on the node's mirror
+// images (eta and phi reversed; xi reversed), which the symmetries fold back onto it.
+TEST(ExactCorrection, IsTheExactTheoryAtEveryNodeAndItsMirrorImages) {
+  const Fastsim fastsim(13, 9);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> pick(0, kCorrectionNodes - 1);
+  for (int k = 0; k < 200; ++k) {
+    const int index = pick(rng);
+    const FastsimInput node = NodeCase(NodeOf(index));
+    const NormalisedTotals& exact = ExactNodeTotals()[index];
+    const double mu_n = MuN(node), c = std::sqrt(node.a_m * node.b_m);
+    for (int mirror = 0; mirror < 4; ++mirror) {
+      FastsimInput in = Corrected(node);
+      const double sx = (mirror & 1) ? -1.0 : 1.0, sy = (mirror & 2) ? -1.0 : 1.0;
+      in.creep_x *= sx;
+      in.creep_y *= sy;
+      in.spin_per_m *= sy;
+      const FastsimTotals t = fastsim.CalcTotals(in);
+      EXPECT_NEAR(t.fx_n / mu_n, sx * exact.fx, 1e-9) << index << " " << mirror;
+      EXPECT_NEAR(t.fy_n / mu_n, sy * exact.fy, 1e-9) << index << " " << mirror;
+      EXPECT_NEAR(t.mz_n_m / (mu_n * c), sy * exact.mz, 1e-9) << index << " " << mirror;
+    }
+  }
+}
+
+// Full slip (Coulomb): every element slides opposite to its rigid slip, so without spin the
+// force is mu N opposite to the creepage. FASTSIM with L1 != L2 turns it towards the stiffer
+// direction; corrected, it is opposite to the creepage within 0.5 deg. a/b = 3, not a node.
+TEST(ExactCorrection, FullSlipOpposesTheCreepage) {
+  const Fastsim fastsim(20, 20);
+  FastsimInput in = Patch(9e-3, 3e-3, 60e3, 0.4);
+  for (double angle_deg : {15.0, 40.0, 70.0}) {
+    const double angle = angle_deg * std::numbers::pi / 180;
+    in.creep_x = 0.2 * std::cos(angle);
+    in.creep_y = 0.2 * std::sin(angle);
+    const FastsimTotals t = fastsim.CalcTotals(Corrected(in));
+    EXPECT_NEAR(std::hypot(t.fx_n, t.fy_n) / MuN(in), 1.0, 2e-3) << angle_deg;
+    EXPECT_NEAR(std::atan2(-t.fy_n, -t.fx_n), angle, 0.5 * std::numbers::pi / 180) << angle_deg;
+  }
+}
+
+// The symmetries of rolling hold for the corrected totals off the nodes too.
+TEST(ExactCorrection, KeepsTheSymmetriesOfRolling) {
+  const Fastsim fastsim(20, 20);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < 50; ++k) {
+    FastsimInput in =
+        Patch(6e-3 * std::exp(0.8 * u(rng)), 6e-3 * std::exp(0.8 * u(rng)), 70e3, 0.3);
+    in.creep_x = 2e-3 * u(rng);
+    in.creep_y = 2e-3 * u(rng);
+    in.spin_per_m = 0.5 * u(rng);
+    const FastsimTotals base = fastsim.CalcTotals(Corrected(in));
+    FastsimInput mirrored = in;  // y -> -y
+    mirrored.creep_y = -in.creep_y;
+    mirrored.spin_per_m = -in.spin_per_m;
+    const FastsimTotals m = fastsim.CalcTotals(Corrected(mirrored));
+    FastsimInput reversed = in;
+    reversed.creep_x = -in.creep_x;
+    reversed.creep_y = -in.creep_y;
+    reversed.spin_per_m = -in.spin_per_m;
+    const FastsimTotals r = fastsim.CalcTotals(Corrected(reversed));
+    const double tol = 1e-9 * MuN(in);
+    EXPECT_NEAR(m.fx_n, base.fx_n, tol) << k;
+    EXPECT_NEAR(m.fy_n, -base.fy_n, tol) << k;
+    EXPECT_NEAR(m.mz_n_m, -base.mz_n_m, tol * in.a_m) << k;
+    EXPECT_NEAR(r.fx_n, -base.fx_n, tol) << k;
+    EXPECT_NEAR(r.fy_n, -base.fy_n, tol) << k;
+    EXPECT_NEAR(r.mz_n_m, -base.mz_n_m, tol * in.a_m) << k;
+  }
+}
+
+// The correction leaves the linear theory alone: at 0.1 % of saturation the corrected forces
+// are Kalker's linear theory, Fx = -G c^2 C11 xi, Fy = -G c^2 (C22 eta + c C23 phi), within
+// 0.5 % (kalker.h), the correction being of second order in the creepage. And the local work
+// with K-hat adds up to the corrected global work at every level.
+TEST(ExactCorrection, LeavesTheLinearTheoryAndKeepsTheLocalWorkConsistent) {
+  const Fastsim fastsim(20, 20);
+  FastsimField field(20, 20);
+  FastsimInput in = Patch(7e-3, 4e-3, 80e3, 0.3);
+  const KalkerCoefficients k = CalcKalkerCoefficients(in.a_m / in.b_m, in.poisson_ratio);
+  const double c = std::sqrt(in.a_m * in.b_m), g = in.shear_modulus_pa;
+  const double saturating_eta = 3 * MuN(in) / (g * c * c * k.c22);
+  for (double level : {0.001, 0.3, 1.0, 3.0}) {
+    in.creep_x = 0.4 * level * saturating_eta;
+    in.creep_y = level * saturating_eta;
+    in.spin_per_m = -0.5 * level * saturating_eta / c;
+    fastsim.CalcField(Corrected(in), &field);
+    if (level == 0.001) {
+      const double fx = -g * c * c * k.c11 * in.creep_x;
+      const double fy = -g * c * c * (k.c22 * in.creep_y + c * k.c23 * in.spin_per_m);
+      EXPECT_NEAR(field.totals.fx_n, fx, 5e-3 * std::abs(fx));
+      EXPECT_NEAR(field.totals.fy_n, fy, 5e-3 * std::abs(fy));
+    }
+    double local = 0;
+    for (double w : field.work_n) local += w;
+    EXPECT_NEAR(local * field.k_hat, field.totals.work_global_n,
+                1e-9 * std::abs(field.totals.work_global_n))
+        << level;
+    EXPECT_GT(field.totals.work_global_n, 0) << level;
+  }
+}
+
+}  // namespace
+}  // namespace wheelwear::contact
