@@ -25,6 +25,12 @@ class WearProcess {
         callback_(callback) {
     for (int w = 0; w < 4; ++w) {
       wheels_[w] = std::make_unique<wear::WheelWear>(NewWheel(c, w), c.wear, c.geometry.smoothing);
+      // Physical wear keeps to the rail head's sharpest radius (docs/model.md, "Worn profiles
+      // stay conformal"); the thesis' scale factor mode keeps the update its presets were
+      // calibrated with.
+      const bool left = w == vehicle::kLeftFront || w == vehicle::kLeftRear;
+      head_radius_m_[w] =
+          c.wear.scale_factor > 0 ? 0.0 : wear::SharpestHeadRadiusM(RailOf(c, left));
       for (auto& v : law_volume_[w]) v.assign(wheels_[w]->grid().size(), 0.0);
       if (resume == nullptr) {
         if (!c.start_wheels[w].y_m.empty()) {
@@ -132,7 +138,8 @@ class WearProcess {
         r.sliding_distance_m += std::hypot(one->creep_x, one->creep_y) * ds;  // (4.28)-(4.30)
       }
       if (wheels_[w]->ready()) {
-        const profile::Profile& worn = wheels_[w]->Update(NominalRadiusM(c_, w));
+        const profile::Profile& worn =
+            wheels_[w]->Update(NominalRadiusM(c_, w), -1, head_radius_m_[w]);
         geometry_[w / 2]->SetWheel(!right, worn);
         changed |= 1 << (w / 2);
         Snapshot(w, wheels_[w]->profile_changes(), t, distance);
@@ -210,6 +217,7 @@ class WearProcess {
   std::unique_ptr<wear::WheelWear> wheels_[4];
   std::vector<double> law_volume_[4][wear::kWearLawCount];  // per element, over the run
   double patch_width_[4][2] = {};                           // b x work, work
+  double head_radius_m_[4] = {};  // the sharpest radius of each wheel's rail head; 0: unbounded
   CaseResult* result_;
   const SnapshotCallback& callback_;
 };

@@ -332,16 +332,42 @@ TEST(Life, WornProfilesStaySmooth) {
   EXPECT_LT(worst, 1.0);
 }
 
-// A rail head cannot wear a hollow into a wheel tighter than its own sharpest radius (a convex
-// tool cuts no tighter one), and the update keeps to it (wear::WheelWear::Update). In a dry
-// 600 m curve (the representative route's R600, examples/life/) the leading outer wheel runs in
-// two-point contact, its throat against the 132 RE's 3/8 in gauge corner; every step's worn
-// profile of every wheel, wherever it has worn, bends away from the rail no tighter than that
-// corner (to within 3 %), or than its new profile did there. Smoothed over the patch alone, the
-// same steps cut
-// the throat into hollows and ridges of 1.5-3 mm within 6 steps (docs/model.md, "Worn profiles
-// stay conformal").
-TEST(Life, WornHollowsAreNoTighterThanTheRailHeadInACurve) {
+// The tightest hollow any of `worn` (profiles on the wear grid of case `c`) bends away from its
+// rail, where it has worn more than 0.05 mm, checked against the rail head's sharpest radius
+// (within 2 %: the grid's noise the update allows, and a hollow at the bound tightens slowly on
+// where the wear stays centred in it, 0.1 % a step in the life below) or the new profile's own
+// there. Returns the tightest radius where the new profile was opener than the corner, and the
+// deepest wear.
+struct Hollows {
+  double tightest_m = 1, deepest_m = 0;
+};
+Hollows CheckHollows(const Case& c, const std::vector<const profile::Profile*>& worn) {
+  const double corner_m = wear::SharpestHeadRadiusM(c.rail);
+  const profile::SmoothProfile new_wheel = OnWearGrid(c, c.wheel);
+  profile::Profile on_grid;
+  for (size_t i = 0; i < new_wheel.grid_z().size(); ++i) on_grid.y_m.push_back(new_wheel.grid_y(i));
+  on_grid.z_m = new_wheel.grid_z();
+  const std::vector<double> k_new = profile::CircleCurvatures(on_grid, 1e-3);
+  Hollows h;
+  for (const profile::Profile* p : worn) {
+    EXPECT_EQ(p->y_m.size(), k_new.size());
+    if (p->y_m.size() != k_new.size()) return h;
+    const std::vector<double> k = profile::CircleCurvatures(*p, 1e-3);
+    for (size_t i = 0; i < k.size(); ++i) {
+      const double depth = p->z_m[i] - on_grid.z_m[i];
+      h.deepest_m = std::max(h.deepest_m, depth);
+      if (!(depth > 0.05e-3) || !(-k[i] > 0)) continue;
+      EXPECT_LE(-k[i], 1.02 * std::max(1 / corner_m, -k_new[i]))
+          << "y " << p->y_m[i] << ": a hollow of " << -1 / k[i] << " m";
+      if (-k_new[i] < 1 / corner_m) h.tightest_m = std::min(h.tightest_m, -1 / k[i]);
+    }
+  }
+  return h;
+}
+
+// The representative route's R600 (examples/life/): 40 m of tangent, a 40 m transition and
+// 100 m of dry 600 m curve at 18 m/s.
+Case R600Case() {
   Case c = TangentCase(0);
   c.vehicle.speed_m_per_s = 18;
   c.vehicle.friction_coefficient = 0.4;
@@ -357,6 +383,18 @@ TEST(Life, WornHollowsAreNoTighterThanTheRailHeadInACurve) {
   curve.transition_m = 40;
   c.route.segments = {lead, curve};
   c.dynamics.simulated_time_s = track::Route(c.route).run_time_s();
+  return c;
+}
+
+// A rail head cannot wear a hollow into a wheel tighter than its own sharpest radius (a convex
+// tool cuts no tighter one), and the update keeps to it (wear::WheelWear::Update). In a dry
+// 600 m curve the leading outer wheel runs in two-point contact, its throat against the
+// 132 RE's 3/8 in gauge corner; every step's worn profile of every wheel, wherever it has worn,
+// bends away from the rail no tighter than that corner, or than its new profile did there.
+// Smoothed over the patch alone, the same steps cut the throat into hollows and ridges of
+// 1.5-3 mm within 6 steps (docs/model.md, "Worn profiles stay conformal").
+TEST(Life, WornHollowsAreNoTighterThanTheRailHeadInACurve) {
+  const Case c = R600Case();
   LifeSettings s;
   s.limits.sd_min_m = 0.001;  // far off: the steps stop the life
   s.wear_step_m = 2e-4;
@@ -366,30 +404,31 @@ TEST(Life, WornHollowsAreNoTighterThanTheRailHeadInACurve) {
   ASSERT_EQ(r.samples[0].steps.size(), 7u) << r.reason;
   const double corner_m = wear::SharpestHeadRadiusM(c.rail);
   EXPECT_NEAR(corner_m, 0.375 * 0.0254, 0.05 * 0.375 * 0.0254);
-  const profile::SmoothProfile new_wheel = OnWearGrid(c, c.wheel);
-  profile::Profile on_grid;
-  for (size_t i = 0; i < new_wheel.grid_z().size(); ++i) on_grid.y_m.push_back(new_wheel.grid_y(i));
-  on_grid.z_m = new_wheel.grid_z();
-  const std::vector<double> k_new = profile::CircleCurvatures(on_grid, 1e-3);
-  double deepest = 0, tightest_m = 1;
+  std::vector<const profile::Profile*> worn;
   for (size_t n = 1; n < r.samples[0].steps.size(); ++n) {
-    for (const profile::Profile& p : r.samples[0].steps[n].profiles) {
-      ASSERT_EQ(p.y_m.size(), k_new.size());
-      const std::vector<double> k = profile::CircleCurvatures(p, 1e-3);
-      for (size_t i = 0; i < k.size(); ++i) {
-        const double worn = p.z_m[i] - on_grid.z_m[i];
-        deepest = std::max(deepest, worn);
-        if (!(worn > 0.05e-3) || !(-k[i] > 0)) continue;
-        // 2 % over is the grid's noise the update allows, and a hollow at the bound tightens
-        // slowly on where the wear stays centred in it (0.1 % a step here).
-        EXPECT_LE(-k[i], 1.02 * std::max(1 / corner_m, -k_new[i]))
-            << "step " << n << " y " << p.y_m[i] << ": a hollow of " << -1 / k[i] << " m";
-        if (-k_new[i] < 1 / corner_m) tightest_m = std::min(tightest_m, -1 / k[i]);
-      }
-    }
+    for (const profile::Profile& p : r.samples[0].steps[n].profiles) worn.push_back(&p);
   }
-  EXPECT_GT(deepest, 0.5e-3);           // the throat wore
-  EXPECT_LT(tightest_m, 2 * corner_m);  // and conformed towards the corner
+  const Hollows h = CheckHollows(c, worn);
+  EXPECT_GT(h.deepest_m, 0.5e-3);         // the throat wore
+  EXPECT_LT(h.tightest_m, 2 * corner_m);  // and conformed towards the corner
+}
+
+// The same bound in a plain run with physical wear, its profiles updated within the run (the
+// distance amplified 2e4 times: about 70 updates of the leading outer wheel, 0.85 mm deep):
+// every snapshot of every wheel. Without the bound the throat's hollow reaches 7.6 mm.
+TEST(Life, APlainRunsWornHollowsAreNoTighterThanTheRailHead) {
+  Case c = R600Case();
+  c.wear.distance_amplification = 2e4;
+  const CaseResult r = RunCase(c);
+  ASSERT_TRUE(r.completed()) << r.reason;
+  EXPECT_GT(r.wheels[vehicle::kRightFront].profile_changes, 20);
+  std::vector<const profile::Profile*> worn;
+  for (const ProfileSnapshot& s : r.snapshots) {
+    if (s.sequence > 0) worn.push_back(&s.profile);
+  }
+  const Hollows h = CheckHollows(c, worn);
+  EXPECT_GT(h.deepest_m, 0.5e-3);
+  EXPECT_LT(h.tightest_m, 2 * wear::SharpestHeadRadiusM(c.rail));
 }
 
 }  // namespace
