@@ -13,6 +13,7 @@
 #include "sim/contact/kik_piotrowski.h"
 #include "sim/core/constants.h"
 #include "sim/core/field_error.h"
+#include "sim/core/kept.h"
 #include "sim/core/units.h"
 #include "sim/geometry/wheelset_geometry.h"
 #include "sim/vehicle/wheel_rail_forces.h"
@@ -258,17 +259,14 @@ PreparedGeometry Prepare(const std::array<profile::Profile, 4>& p,
     }
     return true;
   };
-  constexpr size_t kKept = 2;
-  thread_local std::vector<Made> made;
-  for (const Made& m : made) {
-    if (same(m)) return m.prepared;
-  }
-  if (made.size() == kKept) made.erase(made.begin());
-  auto g =
-      std::make_shared<const geometry::WheelsetGeometry>(p[0], p[1], p[2], p[3], track, options);
-  const geometry::GeometryRow centre = g->CalcRow(0.0);
-  made.push_back({p, scalars, {std::move(g), centre}});
-  return made.back().prepared;
+  return KeptPerThread<Made, 2>(same,
+                                [&] {
+                                  auto g = std::make_shared<const geometry::WheelsetGeometry>(
+                                      p[0], p[1], p[2], p[3], track, options);
+                                  const geometry::GeometryRow centre = g->CalcRow(0.0);
+                                  return Made{p, scalars, {std::move(g), centre}};
+                                })
+      .prepared;
 }
 
 }  // namespace

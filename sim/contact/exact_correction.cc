@@ -7,9 +7,11 @@
 #include <mutex>
 #include <numbers>
 #include <tuple>
+#include <utility>
 
 #include "sim/contact/kalker.h"
 #include "sim/core/constants.h"
+#include "sim/core/kept.h"
 
 namespace wheelwear::contact {
 namespace {
@@ -77,19 +79,23 @@ ExactCorrection::ExactCorrection(int nx, int ny, TractionBound bound) : delta_(k
 
 const ExactCorrection& ExactCorrection::For(int nx, int ny, TractionBound bound) {
   using Key = std::tuple<int, int, TractionBound>;
+  using Entry = std::pair<Key, const ExactCorrection*>;
   const Key key{nx, ny, bound};
-  // The thread's last one first: a simulation asks for the same grid at every evaluation.
-  thread_local Key last_key{0, 0, TractionBound::kParabolic};
-  thread_local const ExactCorrection* last = nullptr;
-  if (last != nullptr && last_key == key) return *last;
-  static std::mutex mutex;
-  static std::map<Key, std::unique_ptr<const ExactCorrection>> made;
-  const std::lock_guard<std::mutex> lock(mutex);
-  std::unique_ptr<const ExactCorrection>& entry = made[key];
-  if (!entry) entry = std::make_unique<const ExactCorrection>(nx, ny, bound);
-  last_key = key;
-  last = entry.get();
-  return *last;
+  // The thread's last ones first, without the lock: a simulation asks for the same grid at every
+  // evaluation.
+  return *KeptPerThread<Entry, 2>(
+              [&](const Entry& e) { return e.first == key; },
+              [&] {
+                static std::mutex mutex;
+                static std::map<Key, std::unique_ptr<const ExactCorrection>> made;
+                const std::lock_guard<std::mutex> lock(mutex);
+                auto& entry = made[key];
+                if (!entry) {
+                  entry = std::make_unique<const ExactCorrection>(nx, ny, bound);
+                }
+                return Entry{key, entry.get()};
+              })
+              .second;
 }
 
 FastsimTotals ExactCorrection::Corrected(const FastsimTotals& fastsim, const FastsimInput& in,

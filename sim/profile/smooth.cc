@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "sim/core/kept.h"
+
 namespace wheelwear::profile {
 
 namespace {
@@ -14,15 +16,13 @@ namespace {
 // The last few factorizations a thread used, found by their key: the wear process smooths
 // profiles of one length with one lambda again and again, and the factor depends on nothing else.
 template <typename Factor, typename Key, typename Make>
-const Factor& Cached(const Key& key, Make make) {
-  constexpr size_t kKept = 4;
-  thread_local std::vector<std::pair<Key, std::shared_ptr<const Factor>>> kept;
-  for (const auto& [k, f] : kept) {
-    if (k == key) return *f;
-  }
-  if (kept.size() == kKept) kept.erase(kept.begin());
-  kept.emplace_back(key, std::make_shared<const Factor>(make()));
-  return *kept.back().second;
+std::shared_ptr<const Factor> Cached(const Key& key, Make make) {
+  using Entry = std::pair<Key, std::shared_ptr<const Factor>>;
+  return KeptPerThread<Entry, 4>([&](const Entry& e) { return e.first == key; },
+                                 [&] {
+                                   return Entry{key, std::make_shared<const Factor>(make())};
+                                 })
+      .second;
 }
 
 // (I + lambda D^T D) = L D L^T of the Whittaker smoother, D the (n-2) x n second-difference
@@ -81,8 +81,9 @@ SplineFactor FactorSpline(size_t n) {
 std::vector<double> WhittakerSmooth(const std::vector<double>& values, double lambda) {
   const size_t n = values.size();
   if (n < 3 || !(lambda > 0)) return values;
-  const WhittakerFactor& f =
+  const auto kept =
       Cached<WhittakerFactor>(std::pair{n, lambda}, [&] { return FactorWhittaker(n, lambda); });
+  const WhittakerFactor& f = *kept;
   std::vector<double> s(values);
   for (size_t i = 1; i < n; ++i) {
     s[i] -= f.l1[i - 1] * s[i - 1];
@@ -118,7 +119,8 @@ SmoothProfile::SmoothProfile(const Profile& profile, const SmoothingOptions& opt
   m_.assign(n, 0.0);
   if (n >= 3) {
     // Thomas algorithm on rows 1 .. n-2 (m[0] = m[n-1] = 0).
-    const SplineFactor& f = Cached<SplineFactor>(n, [n] { return FactorSpline(n); });
+    const auto kept = Cached<SplineFactor>(n, [n] { return FactorSpline(n); });
+    const SplineFactor& f = *kept;
     std::vector<double> dp(n, 0.0);
     for (size_t i = 1; i + 1 < n; ++i) {
       const double r = 6.0 * (z_[i - 1] - 2 * z_[i] + z_[i + 1]) / (step_ * step_);
@@ -139,18 +141,16 @@ SmoothProfile SmoothedProfile(const Profile& profile, const SmoothingOptions& op
   };
   // A wheelset's wheels and rails, and the wear process's four wheels, each smoothed and
   // resampled only (about 50 kB each).
-  constexpr size_t kKept = 8;
-  thread_local std::vector<Made> made;
-  for (const Made& m : made) {
-    if (m.step == options.grid_step_m && m.cutoff == options.cutoff_wavelength_m &&
-        m.y == profile.y_m && m.z == profile.z_m) {
-      return m.smooth;
-    }
-  }
-  if (made.size() == kKept) made.erase(made.begin());
-  made.push_back({profile.y_m, profile.z_m, options.grid_step_m, options.cutoff_wavelength_m,
-                  SmoothProfile(profile, options)});
-  return made.back().smooth;
+  return KeptPerThread<Made, 8>(
+             [&](const Made& m) {
+               return m.step == options.grid_step_m && m.cutoff == options.cutoff_wavelength_m &&
+                      m.y == profile.y_m && m.z == profile.z_m;
+             },
+             [&] {
+               return Made{profile.y_m, profile.z_m, options.grid_step_m,
+                           options.cutoff_wavelength_m, SmoothProfile(profile, options)};
+             })
+      .smooth;
 }
 
 void SmoothProfile::Locate(double y, size_t* i, double* t) const {
