@@ -73,6 +73,15 @@ void BM_FreightLineAar(benchmark::State& state) {
   RunPreset(state, "freight-line-aar-1in20.json", "routes");
 }
 BENCHMARK(BM_FreightLineAar)->Unit(benchmark::kMillisecond)->Iterations(1);
+// The same with FASTSIM uncorrected (the thesis' creep forces): the exact correction's cost on a
+// whole case is the difference.
+void UncorrectedFastsim(v1::JobSpec* spec) {
+  spec->set_creep_force_model(v1::CREEP_FORCE_MODEL_FASTSIM);
+}
+void BM_FreightLineAarUncorrected(benchmark::State& state) {
+  RunPreset(state, "freight-line-aar-1in20.json", "routes", UncorrectedFastsim);
+}
+BENCHMARK(BM_FreightLineAarUncorrected)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Issue 19's life: the tangent example to 300,000 km (its 3 s runs, 0.2 mm steps), one sample
 // on one core; the target is 60 s for the example route.

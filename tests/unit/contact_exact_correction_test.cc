@@ -75,6 +75,27 @@ TEST(ExactCorrection, MeetsTheGoalOnTheHeldOutCases) {
   }
 }
 
+// Against a published solution that is not ours: CONTACT's FASTSIM example, its first case's
+// half-space solution (github.com/eve70a/CONTACT, examples/fastsim.inp and fastsim.ref_out,
+// Apache 2.0): a = 8 mm, b = 4 mm, N = 82 kN, mu = 0.3, G = 82 GPa, nu = 0.28,
+// eta = -6.25e-4, phi = 0.625 1/m; Fy = -0.6074 mu N, Mz = -48.21 N m. Corrected, Fy comes within
+// 0.01 mu N and Mz within 4 % (measured -0.6117, -46.9); FASTSIM alone is 0.047 mu N and 23 % off
+// (-0.6546, -37.2).
+TEST(ExactCorrection, ComesCloseToContactsSpinCase) {
+  const Fastsim fastsim(20, 20);
+  FastsimInput in = Patch(8e-3, 4e-3, 82e3, 0.3);
+  in.shear_modulus_pa = 82e9;
+  in.poisson_ratio = 0.28;
+  in.creep_y = -6.25e-4;
+  in.spin_per_m = 0.625;
+  const FastsimTotals corrected = fastsim.CalcTotals(Corrected(in));
+  EXPECT_NEAR(corrected.fy_n / MuN(in), -0.6074, 0.01);
+  EXPECT_NEAR(corrected.mz_n_m, -48.21, 0.04 * 48.21);
+  const FastsimTotals alone = fastsim.CalcTotals(in);
+  EXPECT_GT(std::abs(alone.fy_n / MuN(in) + 0.6074), 0.03);
+  EXPECT_GT(std::abs(alone.mz_n_m + 48.21), 0.15 * 48.21);
+}
+
 // The compiled table is the solver's: three nodes (round shapes, where a solve is cheap; a
 // partial-slip one with spin, a combined one, a near-full-slip one) solved again as
 // `bench/contact_accuracy table` solved them, n = 16.
