@@ -6,10 +6,12 @@
 //                                     elements across the shorter axis (default 20) and writes
 //                                     the extrapolation 2 F(2n) - F(n) (about 3 minutes for 20)
 //   contact_accuracy check FILE       FASTSIM's errors against FILE, per bound and grid
-//   contact_accuracy table FILE       solves the exact theory on the nodes of FASTSIM's exact
+//   contact_accuracy table FILE [SHAPES]
+//                                     solves the exact theory on the nodes of FASTSIM's exact
 //                                     correction (sim/contact/exact_correction.h) and writes
 //                                     them as C++ (sim/contact/exact_correction_table.inc;
-//                                     about 15 minutes on two cores)
+//                                     about 40 minutes on two cores); SHAPES ("0,1,11") solves
+//                                     those shapes only and writes zeros for the others
 //
 // tests/data/exact_rolling/hertz_104.csv was written by `write` with n = 20; the unit tests read
 // it (tests/unit/contact_exact_test.cc) and solve some of its rows again.
@@ -139,9 +141,19 @@ int Check(const char* path) {
   return 0;
 }
 
-// Elements across the shorter axis, coarse grid of the extrapolation: 16 where the patch is
-// nearly round (cheap), 12 for the elongated shapes (their 2n grids have 25,000 elements or more).
-int TableGridOf(const CorrectionNode& node) { return node.shape == 2 || node.shape == 3 ? 16 : 12; }
+// The coarse grid of a node's extrapolation. From a/b = 0.177 to 5.66, square elements, 16
+// across the shorter axis where the patch is nearly round (a/b 0.707 and 1.414), else 12. Beyond,
+// where square elements would number tens of thousands, 12 across the shorter axis and 60 along
+// the longer (elements up to 9 times longer than wide; the solver converges on them).
+ExactRollingGrid TableGridOf(const CorrectionNode& node, const FastsimInput& in) {
+  if (node.shape >= 3 && node.shape <= 8) {
+    return SquareGrid(in.a_m, in.b_m, node.shape == 5 || node.shape == 6 ? 16 : 12);
+  }
+  ExactRollingGrid grid;
+  grid.nx = in.a_m > in.b_m ? 60 : 12;
+  grid.ny = in.a_m > in.b_m ? 12 : 60;
+  return grid;
+}
 
 // The node that carries the same case: level 0 is no creepage at all, and at the poles (pure
 // spin) every azimuth is the same direction.
@@ -152,12 +164,16 @@ int CanonicalNode(int index) {
   return NodeIndex(n);
 }
 
-int Table(const char* path) {
+// `shapes`: the shapes to solve, as "0,1,11" (empty: all); the others are written as zeros.
+int Table(const char* path, const std::string& shapes) {
   std::vector<NormalisedTotals> totals(kCorrectionNodes);
   std::vector<double> refinement(kCorrectionNodes, 0);
   std::vector<int> todo;
   for (int i = 0; i < kCorrectionNodes; ++i) {
-    if (CanonicalNode(i) == i && NodeOf(i).level > 0) todo.push_back(i);
+    const std::string shape = std::to_string(NodeOf(i).shape);
+    const bool asked =
+        shapes.empty() || ("," + shapes + ",").find("," + shape + ",") != std::string::npos;
+    if (asked && CanonicalNode(i) == i && NodeOf(i).level > 0) todo.push_back(i);
   }
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};
@@ -166,8 +182,7 @@ int Table(const char* path) {
       const int i = todo[k];
       const CorrectionNode node = NodeOf(i);
       const FastsimInput in = NodeCase(node);
-      const ExtrapolatedRolling r =
-          SolveExactRollingExtrapolated(in, SquareGrid(in.a_m, in.b_m, TableGridOf(node)));
+      const ExtrapolatedRolling r = SolveExactRollingExtrapolated(in, TableGridOf(node, in));
       if (!r.converged) failed = true;
       const double mu_n = in.friction_coefficient * in.normal_force_n;
       totals[static_cast<size_t>(i)] = {r.totals.fx_n / mu_n, r.totals.fy_n / mu_n,
@@ -193,9 +208,10 @@ int Table(const char* path) {
          "// (sim/contact/exact_correction.h), one {Fx / (mu N), Fy / (mu N), Mz / (mu N c)} per\n"
          "// node in NodeOf's order. Written by `bench/contact_accuracy table`: each node solved "
          "by\n"
-         "// sim/contact/exact_rolling.h on n and 2n square elements across the shorter axis\n"
-         "// (n = 16 at a/b = 0.707 and 1.414, else 12) and extrapolated, 2 F(2n) - F(n); the\n"
-         "// largest refinement step |F(2n) - F(n)| / (mu N) is "
+         "// sim/contact/exact_rolling.h on a grid and one twice as fine each way, extrapolated,\n"
+         "// 2 F(2n) - F(n): from a/b 0.177 to 5.66 n square elements across the shorter axis\n"
+         "// (16 at a/b 0.707 and 1.414, else 12), beyond 12 x 60 elements; the largest\n"
+         "// refinement step |F(2n) - F(n)| / (mu N) is "
       << line << ".\n";
   for (int i = 0; i < kCorrectionNodes; ++i) {
     const NormalisedTotals& t = totals[static_cast<size_t>(CanonicalNode(i))];
@@ -212,7 +228,10 @@ int main(int argc, char** argv) {
     return Write(argv[2], argc >= 4 ? std::atoi(argv[3]) : 20);
   }
   if (argc == 3 && std::string(argv[1]) == "check") return Check(argv[2]);
-  if (argc == 3 && std::string(argv[1]) == "table") return Table(argv[2]);
-  std::fprintf(stderr, "usage: contact_accuracy write FILE [n] | check FILE | table FILE\n");
+  if ((argc == 3 || argc == 4) && std::string(argv[1]) == "table") {
+    return Table(argv[2], argc == 4 ? argv[3] : "");
+  }
+  std::fprintf(stderr,
+               "usage: contact_accuracy write FILE [n] | check FILE | table FILE [SHAPES]\n");
   return 2;
 }

@@ -20,7 +20,7 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 constexpr double kNodeAngleStep = 15 * kDegree;
 constexpr double kFullSlipTau = 1000;
 
-double ShapeAt(int k) { return std::exp2(k - 2.5); }
+double ShapeAt(int k) { return std::exp2(k - 5.5); }
 // t = tau / (1 + tau) at level l: 0.1 l, and the last (full slip) at tau = 1000.
 double LevelAt(int l) {
   return l == kCorrectionLevels - 1 ? kFullSlipTau / (1 + kFullSlipTau) : 0.1 * l;
@@ -115,7 +115,7 @@ FastsimTotals ExactCorrection::Corrected(const FastsimTotals& fastsim, const Fas
   const double sign_x = xi < 0 ? -1.0 : 1.0;
   xi *= sign_x;
 
-  const Axis shape = AxisAt(std::log2(in.a_m / in.b_m) + 2.5, kCorrectionShapes);
+  const Axis shape = AxisAt(std::log2(in.a_m / in.b_m) + 5.5, kCorrectionShapes);
   const double t = tau / (1 + tau);
   const Axis level = AxisAt(LevelIndex(t), kCorrectionLevels);
   const Axis polar =

@@ -17,7 +17,7 @@
 // (xi, eta, phi) into (xi, -eta, -phi) and Fy, Mz change sign; reversing every creepage reverses
 // every force.
 //
-// Nodes: a/b = 2^(k - 2.5), k = 0..5 (0.177 .. 5.66), clamped outside; the creepage's size as
+// Nodes: a/b = 2^(k - 5.5), k = 0..11 (0.022 .. 45), clamped outside; the creepage's size as
 // t = tau / (1 + tau), tau = |(xi', eta', phi')|, t = 0, 0.1, .., 1 (t = 1: full slip); its
 // direction by the angle theta from the phi' axis (0 .. 180 deg) and the angle alpha from the
 // xi' axis towards eta' (0 .. 90 deg), both every 15 deg.
@@ -30,7 +30,7 @@
 
 namespace wheelwear::contact {
 
-inline constexpr int kCorrectionShapes = 6;
+inline constexpr int kCorrectionShapes = 12;
 inline constexpr int kCorrectionLevels = 11;
 inline constexpr int kCorrectionPolar = 13;
 inline constexpr int kCorrectionAzimuth = 7;
@@ -55,7 +55,7 @@ struct NormalisedTotals {
 // The correction for one FASTSIM grid and traction bound: exact - FASTSIM at every node.
 class ExactCorrection {
  public:
-  // Made once per grid and bound in a process (about 5,000 FASTSIM evaluations, 10-60 ms) and
+  // Made once per grid and bound in a process (12,012 FASTSIM evaluations, 20-60 ms) and
   // kept for the process's life; thread-safe.
   static const ExactCorrection& For(int nx, int ny, TractionBound bound);
 

@@ -102,7 +102,7 @@ TEST(ExactCorrection, ComesCloseToContactsSpinCase) {
 TEST(ExactCorrection, TableHoldsTheSolversNodes) {
   for (int level : {3, 6, 9}) {
     // a/b = 1.414, polar 60 / 120 / 150 deg, azimuth 30 / 45 / 75 deg.
-    const CorrectionNode node{3, level, level == 3 ? 4 : level == 6 ? 8 : 10, level == 6 ? 3 : 2};
+    const CorrectionNode node{6, level, level == 3 ? 4 : level == 6 ? 8 : 10, level == 6 ? 3 : 2};
     const int index = NodeIndex(node);
     ASSERT_EQ(NodeOf(index).level, level);
     ASSERT_EQ(NodeOf(index).polar, node.polar);
@@ -138,6 +138,42 @@ TEST(ExactCorrection, IsTheExactTheoryAtEveryNodeAndItsMirrorImages) {
       EXPECT_NEAR(t.fx_n / mu_n, sx * exact.fx, 1e-9) << index << " " << mirror;
       EXPECT_NEAR(t.fy_n / mu_n, sy * exact.fy, 1e-9) << index << " " << mirror;
       EXPECT_NEAR(t.mz_n_m / (mu_n * c), sy * exact.mz, 1e-9) << index << " " << mirror;
+    }
+  }
+}
+
+// Beyond the held-out table's shapes, where flange patches are (a wheel's throat on a gauge
+// corner: a/b about 30) and conformal tread patches (a/b below 0.1): at a/b = 16 and 0.06, each
+// between two nodes, lateral creepage against spin and a combined case, the exact theory solved
+// here on 60 x 10 (10 x 60) elements and twice as many, extrapolated. Corrected, within
+// 0.01 mu N (measured 0.001-0.004); FASTSIM alone 0.02-0.08 off.
+TEST(ExactCorrection, HoldsOnElongatedPatches) {
+  const Fastsim fastsim(20, 20);
+  for (double a_over_b : {16.0, 0.06}) {
+    const double c = 6e-3, mu = 0.3, load = 80e3;
+    FastsimInput in = Patch(c * std::sqrt(a_over_b), c / std::sqrt(a_over_b), load, mu);
+    in.shear_modulus_pa = 82e9;
+    const KalkerCoefficients k = CalcKalkerCoefficients(a_over_b, in.poisson_ratio);
+    const double unit = 3 * mu * load / in.shear_modulus_pa;
+    ExactRollingGrid grid;
+    grid.nx = a_over_b > 1 ? 60 : 10;
+    grid.ny = a_over_b > 1 ? 10 : 60;
+    struct Normalised {
+      double xi, eta, phi;
+    };
+    for (const Normalised& q : {Normalised{0, 0.5, -0.5}, Normalised{0.25, 0.5, -1}}) {
+      in.creep_x = q.xi * unit / (c * c * k.c11);
+      in.creep_y = q.eta * unit / (c * c * k.c22);
+      in.spin_per_m = q.phi * unit / (c * c * c * k.c23);
+      const ExtrapolatedRolling exact = SolveExactRollingExtrapolated(in, grid);
+      ASSERT_TRUE(exact.converged) << a_over_b;
+      const FastsimTotals corrected = fastsim.CalcTotals(Corrected(in));
+      const FastsimTotals alone = fastsim.CalcTotals(in);
+      auto error = [&](const FastsimTotals& t) {
+        return std::hypot(t.fx_n - exact.totals.fx_n, t.fy_n - exact.totals.fy_n) / MuN(in);
+      };
+      EXPECT_LT(error(corrected), 0.01) << a_over_b << " " << q.phi;
+      EXPECT_GT(error(alone), 0.015) << a_over_b << " " << q.phi;
     }
   }
 }
