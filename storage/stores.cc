@@ -218,16 +218,19 @@ Status JobStore::SetProgress(const std::string& job_id, double progress) {
 }
 
 Status JobStore::List(const JobFilter& f, std::vector<Job>* out) {
+  // In the order the jobs were made: jobs made in the same millisecond (a sweep's, or quick
+  // submissions) by their rowid, which SQLite hands out increasing (the daemon never vacuums),
+  // not by their random ids.
   std::string sql = std::string("SELECT ") + kJobColumns +
                     " FROM jobs j WHERE created_at_ms > ? AND (? = '' OR state = ?)"
-                    " AND (? = '' OR (created_at_ms, job_id) > (SELECT created_at_ms, job_id FROM"
+                    " AND (? = '' OR (created_at_ms, j.rowid) > (SELECT created_at_ms, rowid FROM"
                     " jobs WHERE job_id = ?))";
   for (size_t i = 0; i < f.labels.size(); ++i) {
     sql +=
         " AND EXISTS (SELECT 1 FROM job_labels l WHERE l.job_id = j.job_id AND l.key = ? AND "
         "l.value = ?)";
   }
-  sql += " ORDER BY created_at_ms, job_id LIMIT ?";
+  sql += " ORDER BY created_at_ms, j.rowid LIMIT ?";
   Statement st(db_->handle(), sql.c_str());
   if (!st.prepared().ok()) return st.prepared();
   const std::string state =

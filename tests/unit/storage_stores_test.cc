@@ -113,6 +113,26 @@ TEST_F(Stores, JobsAreIdempotentForARequestIdAndFilterAndPage) {
   EXPECT_EQ(out[0].job_id(), "j3");
 }
 
+// Jobs made in the same millisecond (a sweep's, or quick submissions) list in the order they were
+// made, page after page, not in the order of their random ids (JobsTest once listed four quick
+// submissions out of order).
+TEST_F(Stores, JobsOfOneMillisecondListInTheOrderTheyWereMade) {
+  JobStore jobs(db_.get());
+  const std::vector<std::string> ids = {"j-f3", "j-0a", "j-c7", "j-51", "j-9e"};
+  for (const std::string& id : ids) ASSERT_TRUE(jobs.Create(MakeJob(id), 500, nullptr).ok());
+  std::vector<std::string> listed;
+  JobFilter page;
+  page.limit = 2;
+  for (int pages = 0; pages < 5; ++pages) {
+    std::vector<v1::Job> out;
+    ASSERT_TRUE(jobs.List(page, &out).ok());
+    if (out.empty()) break;
+    for (const v1::Job& j : out) listed.push_back(j.job_id());
+    page.after_job_id = out.back().job_id();
+  }
+  EXPECT_EQ(listed, ids);
+}
+
 TEST_F(Stores, EventsSnapshotsResultsCheckpointsAndCascade) {
   JobStore jobs(db_.get());
   ASSERT_TRUE(jobs.Create(MakeJob("j1"), 1, nullptr).ok());
