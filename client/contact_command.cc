@@ -110,7 +110,7 @@ void RunContact(const ContactOptions& o) {
     }
   }
   if (o.json) {
-    nlohmann::json j = ContactToJson(e, field);
+    nlohmann::json j = ContactToJson(c, e, field);
     if (o.exact > 0) j["exact"] = exact;
     std::cout << j.dump() << "\n";
   } else {

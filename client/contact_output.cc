@@ -8,7 +8,12 @@
 
 namespace wheelwear::client {
 
-nlohmann::json ContactToJson(const contact::ContactEvaluation& evaluation,
+const char* CreepForceModelName(contact::FastsimCorrection correction) {
+  return correction == contact::FastsimCorrection::kExact ? "fastsim-exact" : "fastsim";
+}
+
+nlohmann::json ContactToJson(const contact::ContactCase& c,
+                             const contact::ContactEvaluation& evaluation,
                              const contact::FastsimField& field) {
   nlohmann::json strips = nlohmann::json::array();
   for (size_t j = 0; j < field.strip_y_m.size(); ++j) {
@@ -31,6 +36,7 @@ nlohmann::json ContactToJson(const contact::ContactEvaluation& evaluation,
             {"c23", field.coefficients.c23},
             {"c33", field.coefficients.c33}}},
           {"grid", {{"nx", field.nx}, {"ny", field.ny}}},
+          {"creep_force_model", CreepForceModelName(c.correction)},
           {"strips", strips}};
 }
 
@@ -56,6 +62,9 @@ std::string ContactToTable(const contact::ContactCase& c,
   std::snprintf(line, sizeof line, "work per metre global %.6g N (J/m), local %.6g N, K-hat %.5f\n",
                 field.totals.work_global_n, field.work_local_n, field.k_hat);
   out << line;
+  out << (c.correction == contact::FastsimCorrection::kExact
+              ? "creep model    FASTSIM, its forces and moment corrected to Kalker's exact theory\n"
+              : "creep model    FASTSIM, as the thesis ran it\n");
   std::snprintf(line, sizeof line, "slip area      %.1f %% of the patch, grid %d x %d\n",
                 100.0 * field.slip_area_fraction, field.nx, field.ny);
   out << line;

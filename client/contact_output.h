@@ -11,10 +11,15 @@
 
 namespace wheelwear::client {
 
+// "fastsim-exact" (FASTSIM corrected to the exact theory) or "fastsim", as outputs name them.
+const char* CreepForceModelName(contact::FastsimCorrection correction);
+
 // Keys: fx_n, fy_n, mz_n_m, a_m, b_m, p0_pa, work_global_n, work_local_n, k_hat,
-// slip_area_fraction, strips [{y_m, work_n}] (work per unit distance rolled, scaled by K-hat as
-// in (4.18) so that the strips add up to work_global_n), and the Kalker coefficients used.
-nlohmann::json ContactToJson(const contact::ContactEvaluation& evaluation,
+// slip_area_fraction, creep_force_model, strips [{y_m, work_n}] (work per unit distance rolled,
+// scaled by K-hat as in (4.18) so that the strips add up to work_global_n), and the Kalker
+// coefficients used.
+nlohmann::json ContactToJson(const contact::ContactCase& c,
+                             const contact::ContactEvaluation& evaluation,
                              const contact::FastsimField& field);
 
 std::string ContactToTable(const contact::ContactCase& c,

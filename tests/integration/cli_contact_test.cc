@@ -46,10 +46,12 @@ TEST(CliContact, JsonCarriesTheDocumentedKeysAndLinearTheory) {
   const auto r = LinearCase({"--grid", "60x60"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key : {"fx_n", "fy_n", "mz_n_m", "a_m", "b_m", "p0_pa", "work_global_n",
-                          "work_local_n", "k_hat", "slip_area_fraction", "strips"}) {
+  for (const char* key :
+       {"fx_n", "fy_n", "mz_n_m", "a_m", "b_m", "p0_pa", "work_global_n", "work_local_n", "k_hat",
+        "slip_area_fraction", "creep_force_model", "strips"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
+  EXPECT_EQ(j["creep_force_model"], "fastsim-exact");  // the default
   EXPECT_NEAR(j["fx_n"].get<double>() / (-g * a * b * 4.12 * xi), 1.0, 0.02);
   EXPECT_EQ(j["strips"].size(), 60u);
   double strips = 0;
@@ -81,6 +83,7 @@ TEST(CliContact, TableIsReadable) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("creep forces   Fx = "));
   EXPECT_THAT(r.out, HasSubstr("K-hat"));
+  EXPECT_THAT(r.out, HasSubstr("creep model    FASTSIM, its forces and moment corrected"));
   EXPECT_EQ(r.out.find('\x1b'), std::string::npos);  // no control characters
 }
 
