@@ -20,16 +20,18 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 constexpr double kNodeAngleStep = 15 * kDegree;
 constexpr double kFullSlipTau = 1000;
 
+constexpr double kLevelStep = 0.1;
+
 double ShapeAt(int k) { return std::exp2(k - 5.5); }
-// t = tau / (1 + tau) at level l: 0.1 l, and the last (full slip) at tau = 1000.
+// t = tau / (1 + tau) at level l: kLevelStep l, and the last (full slip) at tau = 1000.
 double LevelAt(int l) {
-  return l == kCorrectionLevels - 1 ? kFullSlipTau / (1 + kFullSlipTau) : 0.1 * l;
+  return l == kCorrectionLevels - 1 ? kFullSlipTau / (1 + kFullSlipTau) : kLevelStep * l;
 }
 // The level axis' fractional index of t.
 double LevelIndex(double t) {
   const int last = kCorrectionLevels - 1;
   const double before = LevelAt(last - 1);
-  return t <= before ? 10 * t : (last - 1) + (t - before) / (LevelAt(last) - before);
+  return t <= before ? t / kLevelStep : (last - 1) + (t - before) / (LevelAt(last) - before);
 }
 
 constexpr NormalisedTotals kExact[kCorrectionNodes] = {
@@ -171,6 +173,8 @@ FastsimInput NodeCase(const CorrectionNode& node) {
   in.shear_modulus_pa = constants::kSteelShearModulus_pa;
   in.poisson_ratio = constants::kSteelPoissonRatio;
   const double t = LevelAt(node.level);
+  // The full-slip level at kFullSlipTau itself, as the table was solved (t / (1 - t) would
+  // round it).
   const double tau = node.level == kCorrectionLevels - 1 ? kFullSlipTau : t / (1 - t);
   const double theta = node.polar * kNodeAngleStep, alpha = node.azimuth * kNodeAngleStep;
   const KalkerCoefficients k = CalcKalkerCoefficients(a_over_b, in.poisson_ratio);

@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 #include "sim/contact/exact_correction.h"
 
@@ -528,20 +529,22 @@ Flexibilities CalcFlexibilities(double a, double b, double poisson, double g_mod
   return f;
 }
 
-// FASTSIM on `patch` with the flexibilities of the ellipse of `rolling` (its semi-axes, load,
-// friction, material and creepages), its global work (4.7), the exact correction where `rolling`
-// asks for it and, with the local outputs, K-hat (4.12).
-template <bool kLocal, typename Patch>
-FastsimTotals Run(const Patch& patch, const FastsimInput& rolling, int nx, int ny, bool vector,
-                  FastsimField* field) {
-  const double xi = rolling.creep_x, eta = rolling.creep_y, phi = rolling.spin_per_m;
-  const Flexibilities f =
-      CalcFlexibilities(rolling.a_m, rolling.b_m, rolling.poisson_ratio, rolling.shear_modulus_pa);
+// FASTSIM on `patch` with the flexibilities of the ellipse (a, b), the creepages and material of
+// `in` (a FastsimInput or a StripPatchInput), its global work (4.7), the exact correction where a
+// Hertz ellipse's input asks for it (its table is of Hertzian patches) and, with the local
+// outputs, K-hat (4.12).
+template <bool kLocal, typename Patch, typename Input>
+FastsimTotals Run(const Patch& patch, double a, double b, const Input& in, int nx, int ny,
+                  bool vector, FastsimField* field) {
+  const double xi = in.creep_x, eta = in.creep_y, phi = in.spin_per_m;
+  const Flexibilities f = CalcFlexibilities(a, b, in.poisson_ratio, in.shear_modulus_pa);
   FastsimTotals t =
       Kernel<kLocal>(patch, nx, ny, f.l1, f.l2, xi / f.l1, eta / f.l2, phi / f.l3, field, vector);
   t.work_global_n = -(t.fx_n * xi + t.fy_n * eta + t.mz_n_m * phi);
-  if (rolling.correction == FastsimCorrection::kExact) {
-    t = ExactCorrection::For(nx, ny, rolling.bound).Corrected(t, rolling, f.c);
+  if constexpr (std::is_same_v<Input, FastsimInput>) {
+    if (in.correction == FastsimCorrection::kExact) {
+      t = ExactCorrection::For(nx, ny, in.bound).Corrected(t, in, f.c);
+    }
   }
   if constexpr (kLocal) {
     field->totals = t;
@@ -557,28 +560,15 @@ FastsimTotals Run(const Patch& patch, const FastsimInput& rolling, int nx, int n
 template <bool kLocal>
 FastsimTotals EllipseKernel(const FastsimInput& in, int nx, int ny, bool vector,
                             FastsimField* field) {
-  return Run<kLocal>(EllipsePatch(in, ny), in, nx, ny, vector, field);
-}
-
-// The ellipse a strip patch stands for, for its flexibilities: its equivalent semi-axes.
-FastsimInput EquivalentRolling(const StripPatchInput& in) {
-  FastsimInput r;
-  r.a_m = in.patch->equivalent_a_m;
-  r.b_m = in.patch->equivalent_b_m;
-  r.friction_coefficient = in.friction_coefficient;
-  r.creep_x = in.creep_x;
-  r.creep_y = in.creep_y;
-  r.spin_per_m = in.spin_per_m;
-  r.shear_modulus_pa = in.shear_modulus_pa;
-  r.poisson_ratio = in.poisson_ratio;
-  return r;
+  return Run<kLocal>(EllipsePatch(in, ny), in.a_m, in.b_m, in, nx, ny, vector, field);
 }
 
 template <bool kLocal>
 FastsimTotals StripKernel(const StripPatchInput& in, int nx, int ny, bool vector,
                           FastsimField* field) {
-  return Run<kLocal>(GivenStrips(*in.patch, in.friction_coefficient, in.rolling_rate_per_m),
-                     EquivalentRolling(in), nx, ny, vector, field);
+  const StripPatch& p = *in.patch;
+  return Run<kLocal>(GivenStrips(p, in.friction_coefficient, in.rolling_rate_per_m),
+                     p.equivalent_a_m, p.equivalent_b_m, in, nx, ny, vector, field);
 }
 
 }  // namespace

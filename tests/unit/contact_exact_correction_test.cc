@@ -26,14 +26,7 @@ double MuN(const FastsimInput& in) { return in.friction_coefficient * in.normal_
 
 // A steel patch (G = 80 GPa, nu = 0.3) with no creepage yet.
 FastsimInput Patch(double a_m, double b_m, double normal_force_n, double mu) {
-  FastsimInput in;
-  in.a_m = a_m;
-  in.b_m = b_m;
-  in.normal_force_n = normal_force_n;
-  in.friction_coefficient = mu;
-  in.shear_modulus_pa = 80e9;
-  in.poisson_ratio = 0.3;
-  return in;
+  return RollingCase(a_m, b_m, normal_force_n, mu, 80e9, 0.3);
 }
 
 FastsimInput Corrected(FastsimInput in, TractionBound bound = TractionBound::kParabolic) {

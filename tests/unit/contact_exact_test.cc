@@ -16,14 +16,7 @@ namespace wheelwear::contact {
 namespace {
 
 FastsimInput Case(double a_m, double b_m, double normal_force_n, double mu, double poisson) {
-  FastsimInput in;
-  in.a_m = a_m;
-  in.b_m = b_m;
-  in.normal_force_n = normal_force_n;
-  in.friction_coefficient = mu;
-  in.shear_modulus_pa = 82e9;
-  in.poisson_ratio = poisson;
-  return in;
+  return RollingCase(a_m, b_m, normal_force_n, mu, 82e9, poisson);
 }
 
 // CONTACT's traction curve example (github.com/eve70a/CONTACT, examples/tractcurv.inp and its

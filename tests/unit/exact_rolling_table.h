@@ -13,6 +13,19 @@
 
 namespace wheelwear::contact {
 
+// A rolling case on a Hertz ellipse, its creepages still zero.
+inline FastsimInput RollingCase(double a_m, double b_m, double normal_force_n, double mu,
+                                double shear_modulus_pa, double poisson) {
+  FastsimInput in;
+  in.a_m = a_m;
+  in.b_m = b_m;
+  in.normal_force_n = normal_force_n;
+  in.friction_coefficient = mu;
+  in.shear_modulus_pa = shear_modulus_pa;
+  in.poisson_ratio = poisson;
+  return in;
+}
+
 struct ExactRollingRow {
   FastsimInput in;
   int nx = 0, ny = 0;  // the coarser of the two grids extrapolated from
