@@ -288,8 +288,9 @@ std::optional<std::string> EvaluateWheelsetContact(const v1::EvaluateWheelsetCon
            Check(std::abs(r.yaw_rad()) <= 0.1, "yaw_rad", "must be within +/-0.1 rad", r.yaw_rad()),
            Check(r.vertical_load_n() > 0 && r.vertical_load_n() <= 1e7, "vertical_load_n",
                  "must be in (0, 1e7] N", r.vertical_load_n()),
-           Check(r.speed_m_per_s() > 0 && r.speed_m_per_s() <= 100, "speed_m_per_s",
-                 "must be in (0, 100] m/s", r.speed_m_per_s()),
+           // The creepages are slip over speed: below 1 cm/s they are not rolling contact's.
+           Check(r.speed_m_per_s() >= 0.01 && r.speed_m_per_s() <= 100, "speed_m_per_s",
+                 "must be in [0.01, 100] m/s", r.speed_m_per_s()),
            Check(!r.has_pitch_rate_rad_per_s() ||
                      (r.pitch_rate_rad_per_s() > 0 && r.pitch_rate_rad_per_s() < 1e4),
                  "pitch_rate_rad_per_s", "must be positive (rolling forward), below 1e4 rad/s",

@@ -15,9 +15,18 @@ std::optional<std::string> ValidateContactCase(const ContactCase& c) {
   if (!positive(c.friction_coefficient) || c.friction_coefficient > 5) {
     return FieldError("friction_coefficient", "must be in (0, 5]", c.friction_coefficient);
   }
-  if (!std::isfinite(c.creep_x)) return FieldError("creep_x", "must be finite", c.creep_x);
-  if (!std::isfinite(c.creep_y)) return FieldError("creep_y", "must be finite", c.creep_y);
-  if (!std::isfinite(c.spin_per_m)) return FieldError("spin_per_m", "must be finite", c.spin_per_m);
+  // A creepage is slip over rolling speed: far beyond 1 there is no rolling, and near the largest
+  // double FASTSIM's tractions overflow.
+  auto bounded = [](double v, double limit) { return std::isfinite(v) && std::abs(v) <= limit; };
+  if (!bounded(c.creep_x, kMaxCreepage)) {
+    return FieldError("creep_x", "must be finite and at most 1e3 in size", c.creep_x);
+  }
+  if (!bounded(c.creep_y, kMaxCreepage)) {
+    return FieldError("creep_y", "must be finite and at most 1e3 in size", c.creep_y);
+  }
+  if (!bounded(c.spin_per_m, kMaxSpin_per_m)) {
+    return FieldError("spin_per_m", "must be finite and at most 1e4 1/m in size", c.spin_per_m);
+  }
   if (!positive(c.shear_modulus_pa)) {
     return FieldError("shear_modulus_pa", "must be positive", c.shear_modulus_pa);
   }

@@ -37,6 +37,9 @@ struct ContactCase {
 
 // Upper limits that keep one evaluation bounded in time and memory.
 inline constexpr int kMaxGridCells = 1000;
+// Limits on the creepages' size that keep FASTSIM's tractions finite.
+inline constexpr double kMaxCreepage = 1e3;
+inline constexpr double kMaxSpin_per_m = 1e4;
 
 // Empty when the case is valid; otherwise "field: reason (got value)".
 std::optional<std::string> ValidateContactCase(const ContactCase& c);

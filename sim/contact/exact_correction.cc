@@ -44,7 +44,8 @@ struct Axis {
   double weight;
 };
 Axis AxisAt(double index, int count) {
-  index = std::clamp(index, 0.0, static_cast<double>(count - 1));
+  // Written so that NaN goes to the first node: converting it to int would be undefined.
+  index = index > 0 ? std::min(index, static_cast<double>(count - 1)) : 0.0;
   const int lower = std::min(static_cast<int>(index), count - 2);
   return {lower, index - lower};
 }
@@ -108,8 +109,11 @@ FastsimTotals ExactCorrection::Corrected(const FastsimTotals& fastsim, const Fas
   double xi = in.creep_x * c * c * k.c11 / unit;
   double eta = in.creep_y * c * c * k.c22 / unit;
   double phi = in.spin_per_m * c * c * c * k.c23 / unit;
-  const double tau = std::sqrt(xi * xi + eta * eta + phi * phi);
-  if (!(tau > 0) || !(mu_n > 0)) return fastsim;
+  // hypot: creepages near the largest double (a speed near zero) must not overflow to inf.
+  const double tau = std::hypot(xi, eta, phi);
+  // A creepage too large for a double (a speed near zero) has no direction to interpolate in:
+  // the contact is in full slip, and FASTSIM's totals are kept.
+  if (!(tau > 0) || !std::isfinite(tau) || !(mu_n > 0)) return fastsim;
   // Fold into xi >= 0, eta >= 0 (the header's symmetries), and unfold the result.
   const double sign_y = eta < 0 ? -1.0 : 1.0;
   eta *= sign_y;

@@ -247,6 +247,15 @@ TEST_F(DaemonTest, EvaluateContactRejectsBadInputNamingTheField) {
     EXPECT_THAT(s.error_message(), HasSubstr("creep_force_model: must be CREEP_FORCE_MODEL_"));
   }
   request.set_creep_force_model(wheelwear::v1::CREEP_FORCE_MODEL_UNSPECIFIED);
+  // Finite, but far beyond rolling, where FASTSIM's tractions would overflow to NaN.
+  request.set_creep_x(1e300);
+  {
+    grpc::ClientContext context;
+    const grpc::Status s = stub->EvaluateContact(&context, request, &response);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_THAT(s.error_message(), HasSubstr("creep_x: must be finite and at most 1e3 in size"));
+  }
+  request.set_creep_x(0);
   request.mutable_hertz()->set_rolling_radius_m(0.42);
   request.mutable_hertz()->set_wheel_transverse_radius_m(-0.2);
   request.mutable_hertz()->set_rail_transverse_radius_m(0.3);

@@ -5,6 +5,7 @@
 // rolling, and with the local work consistent with the corrected totals.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <string>
@@ -12,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/contact/evaluate.h"
 #include "sim/contact/exact_correction.h"
 #include "sim/contact/exact_rolling.h"
 #include "sim/contact/fastsim.h"
@@ -184,6 +186,39 @@ TEST(ExactCorrection, FullSlipOpposesTheCreepage) {
     const FastsimTotals t = fastsim.CalcTotals(Corrected(in));
     EXPECT_NEAR(std::hypot(t.fx_n, t.fy_n) / MuN(in), 1.0, 2e-3) << angle_deg;
     EXPECT_NEAR(std::atan2(-t.fy_n, -t.fx_n), angle, 0.5 * std::numbers::pi / 180) << angle_deg;
+  }
+}
+
+// At the validation's limit on a creepage (1e3) the contact is in full slip: mu N opposite to it.
+TEST(ExactCorrection, TheLargestCreepageAllowedIsFullSlip) {
+  const Fastsim fastsim(10, 10);
+  FastsimInput in = Patch(6e-3, 4e-3, 60e3, 0.3);
+  for (double creep : {kMaxCreepage, -kMaxCreepage}) {
+    in.creep_x = creep;
+    const FastsimTotals t = fastsim.CalcTotals(Corrected(in));
+    EXPECT_NEAR(-t.fx_n / MuN(in), creep > 0 ? 1.0 : -1.0, 1e-3) << creep;
+  }
+}
+
+// Creepages beyond it, whose normalised square overflows or which are infinite (the fuzzer reached
+// them through a wheelset contact at a speed near zero), correct FASTSIM's full-slip totals as the
+// limit does, or keep them; no infinite or NaN node index is converted to int (UBSan in the fuzz
+// build).
+TEST(ExactCorrection, CreepagesNearTheLargestDoubleStayFinite) {
+  const Fastsim fastsim(10, 10);
+  FastsimInput in = Patch(6e-3, 4e-3, 60e3, 0.3);
+  in.creep_x = kMaxCreepage;
+  const FastsimTotals full_slip = fastsim.CalcTotals(in);
+  const ExactCorrection& correction = ExactCorrection::For(10, 10, TractionBound::kParabolic);
+  const KalkerCoefficients k = CalcKalkerCoefficients(in.a_m / in.b_m, in.poisson_ratio);
+  const FastsimTotals limit = correction.Corrected(full_slip, in, k);
+  for (double creep : {1e160, std::numeric_limits<double>::infinity()}) {
+    FastsimInput huge = in;
+    huge.creep_x = creep;
+    const FastsimTotals t = correction.Corrected(full_slip, huge, k);
+    const double expected = std::isinf(creep) ? full_slip.fx_n : limit.fx_n;
+    EXPECT_NEAR(t.fx_n / MuN(in), expected / MuN(in), 1e-4) << creep;
+    EXPECT_TRUE(std::isfinite(t.fy_n) && std::isfinite(t.mz_n_m)) << creep;
   }
 }
 

@@ -225,6 +225,9 @@ TEST(WheelsetContact, BadInputNamesTheField) {
       {"vertical_load_n",
        [](v1::EvaluateWheelsetContactRequest* r) { r->set_vertical_load_n(-1); }},
       {"speed_m_per_s", [](v1::EvaluateWheelsetContactRequest* r) { r->set_speed_m_per_s(0); }},
+      // Positive, but the creepages (slip over speed) would overflow: the fuzzer found it.
+      {"speed_m_per_s",
+       [](v1::EvaluateWheelsetContactRequest* r) { r->set_speed_m_per_s(1.8e-307); }},
       {"shift_m", [](v1::EvaluateWheelsetContactRequest* r) { r->set_shift_m(0.2); }},
       {"yaw_rad", [](v1::EvaluateWheelsetContactRequest* r) { r->set_yaw_rad(1); }},
       {"friction_coefficient",
