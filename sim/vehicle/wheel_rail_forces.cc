@@ -135,8 +135,11 @@ void PatchStiffness(const PatchLoad* patches, int count, double* k) {
   }
 }
 
-// SplitWheelLoad with the patches' stiffness k (PatchStiffness).
-void Split(const PatchLoad* patches, int count, const double* k, double total_n, double* loads_n) {
+// SplitWheelLoad with the patches' stiffness k (PatchStiffness). `approach_m`, when given, starts
+// Newton from the approach a last split found (EquilibriumPatchLoads' passes change the total
+// little), and returns this split's.
+void Split(const PatchLoad* patches, int count, const double* k, double total_n, double* loads_n,
+           double* approach_m = nullptr) {
   if (count == 1 || !(total_n > 0)) {
     for (int i = 0; i < count; ++i) loads_n[i] = i == 0 ? std::max(0.0, total_n) : 0.0;
     return;
@@ -167,8 +170,11 @@ void Split(const PatchLoad* patches, int count, const double* k, double total_n,
   const double g0 = patches[closest].gap_m;
   const double d_alone = g0 + std::cbrt(total_n * total_n / (k[closest] * k[closest]));
   if (!(d_alone > g0) || !std::isfinite(d_alone)) return;
+  // A start inside the bracket from a last split: Newton from below steps above the root and then
+  // goes down monotonically, so any start converges; one close to the root saves most steps.
+  const double last = approach_m != nullptr ? *approach_m : 0.0;
   for (int joined = 0; joined < n; ++joined) {
-    double lo = g0, hi = d_alone, d = hi;
+    double lo = g0, hi = d_alone, d = last > lo && last < hi ? last : hi;
     for (int it = 0; it < 100; ++it) {
       double slope = 0;
       const double f = total(d, &slope) - total_n;
@@ -200,6 +206,7 @@ void Split(const PatchLoad* patches, int count, const double* k, double total_n,
     }
     // The total exactly, whatever the iteration left.
     for (int i = 0; i < count; ++i) loads_n[i] *= total_n / sum;
+    if (approach_m != nullptr) *approach_m = d;
     return;
   }
 }
@@ -228,12 +235,13 @@ void EquilibriumPatchLoads(const PatchLoad* left, int left_count, const PatchLoa
   Wrench unit_l[kMaxWheelPatches], unit_r[kMaxWheelPatches];
   for (int i = 0; i < nl; ++i) unit_l[i] = UnitWrench(left[i].frame, left[i].per_newton);
   for (int i = 0; i < nr; ++i) unit_r[i] = UnitWrench(right[i].frame, right[i].per_newton);
+  double approach_l = 0, approach_r = 0;  // each wheel's last pass', to start the next from
   for (int pass = 0; pass < 50; ++pass) {
     const auto [tl, tr] =
         SolveWheelTotals(SharedWrench(unit_l, nl, share_l), SharedWrench(unit_r, nr, share_r),
                          vertical_load_n, roll_moment_n_m);
-    Split(left, left_count, k_l, tl, left_loads_n);
-    Split(right, right_count, k_r, tr, right_loads_n);
+    Split(left, left_count, k_l, tl, left_loads_n, &approach_l);
+    Split(right, right_count, k_r, tr, right_loads_n, &approach_r);
     double change = 0;
     auto update = [&change](const double* loads, int count, double t, double* share) {
       if (!(t > 0)) return;
