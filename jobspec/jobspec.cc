@@ -10,6 +10,7 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include "sim/core/constants.h"
 #include "sim/core/field_error.h"
 #include "sim/profile/builtin.h"
 
@@ -361,8 +362,9 @@ std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const Prof
   c.vehicle.parameters = full ? vehicle::LoadedHopperCar() : vehicle::EmptyHopperCar();
 
   auto finite = [](double v) { return std::isfinite(v); };
-  if (!finite(spec.speed_m_per_s()) || !(spec.speed_m_per_s() > 0) || spec.speed_m_per_s() > 100) {
-    return FieldError("speed_m_per_s", "must be in (0, 100] m/s", spec.speed_m_per_s());
+  if (!finite(spec.speed_m_per_s()) || !(spec.speed_m_per_s() >= constants::kMinRunSpeed_m_per_s) ||
+      spec.speed_m_per_s() > constants::kMaxRunSpeed_m_per_s) {
+    return FieldError("speed_m_per_s", "must be in [1, 100] m/s", spec.speed_m_per_s());
   }
   c.vehicle.speed_m_per_s = spec.speed_m_per_s();
   const double mu = Or(spec.friction_coefficient(), 0.5);

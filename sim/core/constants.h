@@ -13,4 +13,10 @@ inline constexpr double kSteelShearModulus_pa =
 // A contact whose angle reaches 30 deg (0.5236 rad, as the thesis rounds it) is on the flange.
 inline constexpr double kFlangeContactAngle_rad = 0.5236;
 
+// The speeds a run accepts. Below 1 m/s the wheelsets' spin relaxes faster than RK4's stability
+// allows at the step (its rate grows as 1 / V) and the step is taken in substeps whose number
+// grows as 1 / V: a case at 1e-9 m/s would never end.
+inline constexpr double kMinRunSpeed_m_per_s = 1.0;
+inline constexpr double kMaxRunSpeed_m_per_s = 100.0;
+
 }  // namespace wheelwear::constants

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim/core/constants.h"
 #include "sim/core/field_error.h"
 
 namespace wheelwear::track {
@@ -12,10 +13,12 @@ constexpr double kMinRadiusM = 50.0;
 constexpr double kMaxRouteM = 2e6;
 constexpr double kMaxCantM = 0.2;
 constexpr double kMaxWideningM = 0.035;
-constexpr double kMaxSpeedMPerS = 100.0;
 constexpr double kIrregularityBlendM = 20.0;
 
 bool Finite(double x) { return std::isfinite(x); }
+bool InRunSpeeds(double v) {
+  return v >= constants::kMinRunSpeed_m_per_s && v <= constants::kMaxRunSpeed_m_per_s;
+}
 
 double Sign(CurveDirection d) {
   return d == CurveDirection::kLeft ? 1.0 : d == CurveDirection::kRight ? -1.0 : 0.0;
@@ -33,9 +36,8 @@ std::optional<std::string> ValidateRoute(const RouteSpec& spec) {
     return FieldError("acceleration_m_per_s2", "must be above 0 and at most 5 m/s^2",
                       spec.acceleration_m_per_s2);
   }
-  if (!Finite(spec.speed_m_per_s) || spec.speed_m_per_s <= 0 ||
-      spec.speed_m_per_s > kMaxSpeedMPerS) {
-    return FieldError("speed_m_per_s", "must be above 0 and at most 100 m/s", spec.speed_m_per_s);
+  if (!InRunSpeeds(spec.speed_m_per_s)) {
+    return FieldError("speed_m_per_s", "must be 1 to 100 m/s", spec.speed_m_per_s);
   }
   for (auto [value, name] : {std::pair{spec.tread_friction, "tread_friction"},
                              std::pair{spec.flange_friction, "flange_friction"}}) {
@@ -74,8 +76,8 @@ std::optional<std::string> ValidateRoute(const RouteSpec& spec) {
     if (!Finite(s.transition_m) || s.transition_m < 0 || s.transition_m > s.length_m) {
       return FieldError(at + "transition_m", "must be 0 to the segment's length_m", s.transition_m);
     }
-    if (!Finite(s.speed_m_per_s) || s.speed_m_per_s < 0 || s.speed_m_per_s > kMaxSpeedMPerS) {
-      return FieldError(at + "speed_m_per_s", "must be 0 (the default) or up to 100 m/s",
+    if (s.speed_m_per_s != 0 && !InRunSpeeds(s.speed_m_per_s)) {
+      return FieldError(at + "speed_m_per_s", "must be 0 (the default) or 1 to 100 m/s",
                         s.speed_m_per_s);
     }
     for (auto [value, name] : {std::pair{s.tread_friction, "tread_friction"},

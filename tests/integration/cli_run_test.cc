@@ -315,7 +315,9 @@ TEST(CliRun, BadCasesExitTwoNamingTheField) {
   const std::string base =
       R"("wheel_profile":{"name":"aar-1in20"},"rail_profile":{"name":"rail-132re"})";
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"{" + base + R"(,"speed_m_per_s":-3})", "speed_m_per_s: must be in (0, 100]"},
+      {"{" + base + R"(,"speed_m_per_s":-3})", "speed_m_per_s: must be in [1, 100]"},
+      // Positive, but its substeps would never end (a case at 1e-9 m/s ran without end before).
+      {"{" + base + R"(,"speed_m_per_s":1e-9})", "speed_m_per_s: must be in [1, 100]"},
       {"{" + base + R"(,"speed_m_per_s":20,"track":{"fra_class":7}})", "track.fra_class"},
       {"{" + base + R"(,"speed_m_per_s":20,"track":{"alignment_scale":7}})",
        "track.alignment_scale: is not a known scale (got 7)"},

@@ -159,7 +159,7 @@ TEST(LifeSpec, AnOperatingCasesErrorNamesItsPlace) {
   simulation::Case c;
   auto error = ToCase(spec, BuiltinProfiles(), &c);
   ASSERT_TRUE(error.has_value());
-  EXPECT_THAT(*error, HasSubstr("life.operating_cases[1].speed_m_per_s: must be in (0, 100] m/s"));
+  EXPECT_THAT(*error, HasSubstr("life.operating_cases[1].speed_m_per_s: must be in [1, 100] m/s"));
 
   fast->clear_speed_m_per_s();
   fast->set_share(-2);

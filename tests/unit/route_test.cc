@@ -171,6 +171,11 @@ TEST(Route, ValidationNamesTheField) {
             "segments[1].gauge_widening_m: must be 0 to 0.035 m (got -0.001)");
   EXPECT_EQ(error([](RouteSpec* s) { s->segments[1].gauge_widening_m = 0.05; }),
             "segments[1].gauge_widening_m: must be 0 to 0.035 m (got 0.05)");
+  // Positive but below 1 m/s: the run's substeps would grow as 1 / V (constants.h).
+  EXPECT_EQ(error([](RouteSpec* s) { s->segments[2].speed_m_per_s = 0.5; }),
+            "segments[2].speed_m_per_s: must be 0 (the default) or 1 to 100 m/s (got 0.5)");
+  EXPECT_EQ(error([](RouteSpec* s) { s->speed_m_per_s = 1e-9; }),
+            "speed_m_per_s: must be 1 to 100 m/s (got 1e-09)");
 }
 
 }  // namespace
