@@ -114,7 +114,7 @@ int Check(const char* path) {
   const double count = static_cast<double>(rows.size());
   for (FastsimCorrection correction : {FastsimCorrection::kNone, FastsimCorrection::kExact}) {
     for (TractionBound bound : {TractionBound::kParabolic, TractionBound::kElliptic}) {
-      for (int grid : {10, 20, 100}) {
+      for (int grid : {4, 6, 10, 20, 100}) {
         const Fastsim fastsim(grid, grid);
         double worst = 0, sum = 0, worst_mz = 0, sum_mz = 0;
         for (const Row& r : rows) {

@@ -17,6 +17,9 @@
 namespace wheelwear::jobspec {
 namespace {
 
+// The forces' FASTSIM grid (cells a side) by default where the exact correction applies.
+constexpr int kCorrectedForcesGrid = 6;
+
 // A value that proto3 leaves at 0 when unset takes its default.
 double Or(double value, double fallback) { return value != 0 ? value : fallback; }
 std::uint32_t Or(std::uint32_t value, std::uint32_t fallback) {
@@ -409,10 +412,6 @@ std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const Prof
   if (spec.fastsim_grid_ny() > 100) {
     return FieldError("fastsim_grid_ny", "must be at most 100", spec.fastsim_grid_ny());
   }
-  const int nx = static_cast<int>(spec.fastsim_grid_nx());
-  const int ny = static_cast<int>(spec.fastsim_grid_ny());
-  c.vehicle.fastsim_nx = nx > 0 ? nx : 10;
-  c.vehicle.fastsim_ny = ny > 0 ? ny : 10;
   if (spec.contact_patches_per_wheel() > static_cast<unsigned>(geometry::kMaxPatches)) {
     return FieldError("contact_patches_per_wheel", "must be at most 3 (0: every patch)",
                       spec.contact_patches_per_wheel());
@@ -436,6 +435,18 @@ std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const Prof
     c.geometry.non_hertz_youngs_modulus_pa = c.vehicle.material.youngs_modulus_pa;
     c.geometry.non_hertz_poisson_ratio = c.vehicle.material.poisson_ratio;
   }
+  // The forces' grid, unset: the thesis' 10 x 10; Hertzian patches corrected to the exact theory
+  // need only 6 x 6, which the correction makes as close to it as 10 x 10 (on the 104 held-out
+  // cases worst 0.023 and mean 0.0046 mu N, against 0.024 and 0.0037; docs/model.md). The strips of
+  // non-Hertzian patches are not corrected and keep 10.
+  const int coarse =
+      c.vehicle.fastsim_correction == contact::FastsimCorrection::kExact && !c.vehicle.non_hertz
+          ? kCorrectedForcesGrid
+          : 10;
+  const int nx = static_cast<int>(spec.fastsim_grid_nx());
+  const int ny = static_cast<int>(spec.fastsim_grid_ny());
+  c.vehicle.fastsim_nx = nx > 0 ? nx : coarse;
+  c.vehicle.fastsim_ny = ny > 0 ? ny : coarse;
 
   const auto& tr = spec.track();
   const int cls = tr.fra_class() == 0 ? 5 : static_cast<int>(tr.fra_class());

@@ -39,13 +39,14 @@ FastsimInput Corrected(FastsimInput in, TractionBound bound = TractionBound::kPa
 
 // Issue 23's goal: against the exact theory, at worst 0.04 mu N and on average 0.01, with the
 // default (parabolic) bound, on the 104 held-out cases; the elliptic bound and the dynamics'
-// grid too. None of the cases is a node: the shapes lie halfway between nodes (in ln a/b).
+// grids too (6 x 6, their default where the correction applies; 10 x 10 the thesis'). None of the
+// cases is a node: the shapes lie halfway between nodes (in ln a/b).
 TEST(ExactCorrection, MeetsTheGoalOnTheHeldOutCases) {
   const std::vector<ExactRollingRow> rows =
       ReadExactRollingTable(testing::DataFile("exact_rolling/hertz_104.csv"));
   ASSERT_EQ(rows.size(), 104u);
   for (TractionBound bound : {TractionBound::kParabolic, TractionBound::kElliptic}) {
-    for (int grid : {10, 20}) {
+    for (int grid : {6, 10, 20}) {
       const Fastsim fastsim(grid, grid);
       double worst = 0, sum = 0, worst_mz = 0;
       for (const ExactRollingRow& row : rows) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -51,9 +52,37 @@ TEST(Presets, EveryPresetReadsTheAlignmentAsTheThesisRuns) {
     Case c;
     ASSERT_EQ(jobspec::ToCase(spec, jobspec::BuiltinProfiles(), &c), std::nullopt) << entry.path();
     EXPECT_EQ(c.vehicle.fastsim_correction, contact::FastsimCorrection::kNone) << entry.path();
+    // The thesis' forces grid, unless the preset names its own (the 80 mph hunting case's 30).
+    const auto thesis_or = [](unsigned given) { return given != 0 ? static_cast<int>(given) : 10; };
+    EXPECT_EQ(c.vehicle.fastsim_nx, thesis_or(spec.fastsim_grid_nx())) << entry.path();
+    EXPECT_EQ(c.vehicle.fastsim_ny, thesis_or(spec.fastsim_grid_ny())) << entry.path();
     ++n;
   }
   EXPECT_EQ(n, 11);  // the nine of Fig. 38 and the two dynamics-only cases
+}
+
+// The forces' grid left unset: 6 x 6 where the exact correction applies (Hertzian patches; as
+// close to the exact theory as 10 x 10, tests/unit/contact_exact_correction_test.cc), else the
+// thesis' 10 x 10; a grid the case gives is kept.
+TEST(Presets, TheForcesGridFollowsTheCreepModel) {
+  auto grid = [](void (*change)(wheelwear::v1::JobSpec*)) {
+    wheelwear::v1::JobSpec spec = Preset("45mph-aar-empty-T");
+    spec.set_creep_force_model(wheelwear::v1::CREEP_FORCE_MODEL_UNSPECIFIED);
+    change(&spec);
+    Case c;
+    EXPECT_EQ(jobspec::ToCase(spec, jobspec::BuiltinProfiles(), &c), std::nullopt);
+    return std::pair{c.vehicle.fastsim_nx, c.vehicle.fastsim_ny};
+  };
+  EXPECT_EQ(grid([](wheelwear::v1::JobSpec*) {}), std::pair(6, 6));
+  EXPECT_EQ(grid([](wheelwear::v1::JobSpec* s) {
+              s->set_creep_force_model(wheelwear::v1::CREEP_FORCE_MODEL_FASTSIM);
+            }),
+            std::pair(10, 10));
+  EXPECT_EQ(grid([](wheelwear::v1::JobSpec* s) {
+              s->set_contact_model(wheelwear::v1::CONTACT_MODEL_KIK_PIOTROWSKI);
+            }),
+            std::pair(10, 10));
+  EXPECT_EQ(grid([](wheelwear::v1::JobSpec* s) { s->set_fastsim_grid_nx(8); }), std::pair(8, 6));
 }
 
 // An F case's multiplier is the smallest on a grid of 0.5 at which its dynamics put the front
