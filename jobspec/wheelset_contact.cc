@@ -66,11 +66,10 @@ contact::FastsimInput Rolling(const Material& m, const vehicle::Creepages& creep
   return in;
 }
 
-// The non-Hertzian patch at its load, FASTSIM on it; false where the model does not hold (the
-// patch reaches beyond its separation's samples).
+// The non-Hertzian patch at its load; false where the model does not hold (the patch reaches
+// beyond its separation's samples).
 // `approach_guess_m`: where the search for the approach starts (0: the method's own guess).
-bool EvaluateNonHertz(const Material& m, const contact::Fastsim& fastsim, size_t i,
-                      double approach_guess_m, contact::FastsimField* field, Wheel* w) {
+bool SolveNonHertz(const Material& m, size_t i, double approach_guess_m, Wheel* w) {
   contact::KikPiotrowskiOptions options;
   options.strips = kGrid;
   options.approach_guess_m = approach_guess_m;
@@ -80,22 +79,35 @@ bool EvaluateNonHertz(const Material& m, const contact::Fastsim& fastsim, size_t
   // The contact frame's lateral axis is the track's y on both wheels, the separation's s
   // outwards: on the right wheel the strips are mirrored.
   if (!w->left) contact::MirrorStripPatch(&w->kp[i].patch);
-  contact::StripPatchInput on =
-      contact::OnPatch(Rolling(m, w->creep[i], w->normal_n[i]), w->kp[i].patch);
-  on.rolling_rate_per_m = m.rolling_rate_per_m;
-  fastsim.CalcField(on, field);
   return true;
 }
 
-// The patches at their loads: Hertz or the non-Hertzian patch, FASTSIM (in the scratch `field`),
-// and the wheel's vertical and lateral (track y) force.
-void Evaluate(const Material& m, contact::FastsimField* field, Wheel* w) {
-  const contact::Fastsim fastsim(kGrid, kGrid);
+// FASTSIM on patch i as solved (the non-Hertzian patch where it holds, else Hertz's): its totals
+// alone, or with `field` its local outputs too (the same totals to the bit).
+contact::FastsimTotals Creep(const Material& m, const contact::Fastsim& fastsim, size_t i,
+                             const Wheel& w, contact::FastsimField* field) {
+  contact::FastsimInput in = Rolling(m, w.creep[i], w.normal_n[i]);
+  if (w.kp[i].ok()) {
+    contact::StripPatchInput on = contact::OnPatch(in, w.kp[i].patch);
+    on.rolling_rate_per_m = m.rolling_rate_per_m;
+    if (field == nullptr) return fastsim.CalcTotals(on);
+    fastsim.CalcField(on, field);
+    return field->totals;
+  }
+  in.a_m = w.hertz[i].patch.a_m;
+  in.b_m = w.hertz[i].patch.b_m;
+  if (field == nullptr) return fastsim.CalcTotals(in);
+  fastsim.CalcField(in, field);
+  return field->totals;
+}
+
+// The patches at their loads: Hertz or the non-Hertzian patch, FASTSIM's totals, and the wheel's
+// vertical and lateral (track y) force.
+void Evaluate(const Material& m, const contact::Fastsim& fastsim, Wheel* w) {
   w->vertical_n = w->lateral_n = 0;
   for (int k = 0; k < w->n; ++k) {
     const auto i = static_cast<size_t>(k);
     w->totals[i] = {};
-    w->slip_fraction[i] = 0;
     // Press solves each patch at one load after another: its non-Hertzian patch's search starts
     // from the last solution's approach, scaled to the new load as Hertz's (N^(2/3)).
     const contact::KikPiotrowskiResult& last = w->kp[i];
@@ -109,21 +121,13 @@ void Evaluate(const Material& m, contact::FastsimField* field, Wheel* w) {
     w->hertz[i] = vehicle::PatchHertz(p.rolling_radius_m, p.contact_angle_rad,
                                       p.wheel_transverse_radius_m, p.rail_transverse_radius_m,
                                       w->normal_n[i], m.youngs_pa, m.poisson, &w->conformal[i]);
-    const bool non_hertz = w->non_hertz && EvaluateNonHertz(m, fastsim, i, guess, field, w);
+    const bool non_hertz = w->non_hertz && SolveNonHertz(m, i, guess, w);
     // Beyond the non-Hertzian model's reach (or with Hertz chosen): Hertz, flagged where either
     // does not hold.
     if (w->non_hertz) w->conformal[i] = !non_hertz;
-    if (!non_hertz) {
-      contact::FastsimInput in = Rolling(m, w->creep[i], w->normal_n[i]);
-      in.a_m = w->hertz[i].patch.a_m;
-      in.b_m = w->hertz[i].patch.b_m;
-      fastsim.CalcField(in, field);
-    }
-    w->totals[i] = field->totals;
-    w->slip_fraction[i] = field->slip_area_fraction;
-    const vehicle::Wrench f = vehicle::ContactWrench(
-        w->load[i].frame,
-        {w->normal_n[i], field->totals.fx_n, field->totals.fy_n, field->totals.mz_n_m});
+    const contact::FastsimTotals& t = w->totals[i] = Creep(m, fastsim, i, *w, nullptr);
+    const vehicle::Wrench f =
+        vehicle::ContactWrench(w->load[i].frame, {w->normal_n[i], t.fx_n, t.fy_n, t.mz_n_m});
     w->vertical_n += f.force_n.z();
     w->lateral_n += f.force_n.y();
   }
@@ -133,14 +137,16 @@ void Evaluate(const Material& m, contact::FastsimField* field, Wheel* w) {
 // each trial total by their common approach (vehicle::SplitWheelLoad). The vertical force is
 // nearly proportional to the total (the creep forces' share of it changes little with the
 // load): the first step scales the total by the load over the force found, the next ones are
-// secant steps (5-9 evaluations of every patch became 3-4).
+// secant steps (5-9 evaluations of every patch became 3-4). FASTSIM's totals serve the pressing;
+// its local outputs (the slip area) are made once, at the load found.
 std::optional<std::string> Press(const Material& m, double load_n, contact::FastsimField* field,
                                  Wheel* w) {
+  const contact::Fastsim fastsim(kGrid, kGrid);
   double total = load_n / std::max(0.1, w->load[0].frame.normal.z());
   double last_total = 0, last_vertical = 0;
   for (int it = 0; it < 60; ++it) {
     vehicle::SplitWheelLoad(w->load.data(), w->n, total, w->normal_n.data());
-    Evaluate(m, field, w);
+    Evaluate(m, fastsim, w);
     // The patches share the load by their own stiffness: a non-Hertzian patch's approach at its
     // load over the load^(2/3) of Hertz's law, for the next split.
     for (int k = 0; k < w->n; ++k) {
@@ -165,6 +171,14 @@ std::optional<std::string> Press(const Material& m, double load_n, contact::Fast
     last_total = total;
     last_vertical = w->vertical_n;
     total = next;
+  }
+  for (int k = 0; k < w->n; ++k) {
+    const auto i = static_cast<size_t>(k);
+    w->slip_fraction[i] = 0;
+    if (w->normal_n[i] > 0) {
+      Creep(m, fastsim, i, *w, field);
+      w->slip_fraction[i] = field->slip_area_fraction;
+    }
   }
   // The approach from the closest loaded patch's own approach along its normal.
   for (int k = 0; k < w->n; ++k) {

@@ -528,14 +528,30 @@ contact::Separation WheelsetGeometry::CalcSeparation(const GeometryRow& row, boo
   }
   contact::Separation out;
   const auto& wz = side.wheel.grid_z();
-  for (size_t i = 0; i < wz.size(); ++i) {
+  // The wheel's grid points within the half width (a point's margin each side; the test below
+  // decides), and the rail's sample after each, which moves on as s increases.
+  const double first = (wheel_y_m - half_width_m - side.wheel.grid_y(0)) / side.wheel.step();
+  const size_t i_lo = first > 1 ? static_cast<size_t>(first) - 1 : 0;
+  const size_t i_hi =
+      std::min(wz.size(), i_lo + static_cast<size_t>(2 * half_width_m / side.wheel.step() + 4));
+  const size_t expected = i_hi - i_lo;
+  for (auto* v :
+       {&out.s_m, &out.separation_m, &out.rolling_curvature_per_m, &out.rolling_radius_m}) {
+    v->reserve(expected);
+  }
+  size_t k = 0;
+  for (size_t i = i_lo; i < i_hi; ++i) {
     const double y = side.wheel.grid_y(i);
     if (std::abs(y - wheel_y_m) > half_width_m) continue;
     const std::array<double, 2> p = wheel_at(y, wz[i]);
     const double s = along(p[0], p[1]);
     if (!out.s_m.empty() && !(s > out.s_m.back())) continue;
-    const auto k =
-        static_cast<size_t>(std::upper_bound(rail_s.begin(), rail_s.end(), s) - rail_s.begin());
+    // The first rail sample beyond s: on from the last one, or searched again where s went back
+    // behind it (after a point beyond the rail's samples was passed over).
+    if (k > 0 && !(rail_s[k - 1] <= s)) {
+      k = static_cast<size_t>(std::upper_bound(rail_s.begin(), rail_s.end(), s) - rail_s.begin());
+    }
+    while (k < rail_s.size() && !(s < rail_s[k])) ++k;
     if (k == 0 || k >= rail_s.size()) continue;
     const double t = (s - rail_s[k - 1]) / (rail_s[k] - rail_s[k - 1]);
     const double radius = side.nominal_radius - (wz[i] - side.wheel_z_taping);
