@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +25,7 @@ struct RunOptions {
   std::string case_file;
   std::string out_dir;
   bool no_wear = false;
+  int threads = 0;  // a life's; 0: the case's life.threads, else the machine's cores
 };
 
 // A life case: its steps as they come, then its outputs.
@@ -74,6 +76,12 @@ void RunCase(const RunOptions& o) {
 
   const bool tty = isatty(STDERR_FILENO) != 0;
   if (c.life) {
+    // Locally a life uses every core unless told otherwise; its results do not depend on them.
+    if (o.threads > 0) {
+      c.life->threads = o.threads;
+    } else if (spec.life().threads() == 0) {
+      c.life->threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    }
     RunLifeCase(o, c, spec, tty);
     return;
   }
@@ -108,6 +116,10 @@ void RegisterRunCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--out", o->out_dir, "output folder")->required();
   cmd->add_flag("--no-wear", o->no_wear, "dynamics only (the thesis' chapter 3 runs)");
+  cmd->add_option("--threads", o->threads,
+                  "a life case's threads for its samples and operating cases (default: the "
+                  "case's life.threads, else every core; the results are the same whatever)")
+      ->check(CLI::Range(1, 1024));
   cmd->footer(
       "Writes history.csv (columns with units), summary.json and lateral.svg; with wear also the\n"
       "consecutive profiles of each wheel (profiles/LF_0000.txt, ...), profiles.svg and\n"

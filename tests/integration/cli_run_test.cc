@@ -308,6 +308,17 @@ TEST(CliRun, LifeCaseWritesItsStepsAndTheKmToTheLimits) {
   EXPECT_THAT(plot.out, HasSubstr("RF;RF P10;RF P90"));
   EXPECT_TRUE(std::filesystem::exists(out / "profiles" / "RF_0001.txt"));
   EXPECT_THAT(r.out, HasSubstr("(hollow)"));
+  // The run above took every core (the case sets no threads); on one thread the files are the
+  // same byte for byte.
+  const auto one = dir.path() / "one";
+  const auto r1 = Cli({"run", case_file.string(), "--out", one.string(), "--threads", "1"});
+  ASSERT_EQ(r1.exit_code, 0) << r1.err;
+  for (const char* file : {"summary.json", "life.csv", "profiles/RF_0001.txt"}) {
+    EXPECT_EQ(Slurp(one / file), Slurp(out / file)) << file;
+  }
+  const auto bad = Cli({"run", case_file.string(), "--out", one.string(), "--threads", "0"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--threads"));
 }
 
 TEST(CliRun, BadCasesExitTwoNamingTheField) {
