@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "sim/contact/exact_correction.h"
 #include "sim/core/field_error.h"
 
 namespace wheelwear::contact {
@@ -38,6 +39,13 @@ std::optional<std::string> ValidateContactCase(const ContactCase& c) {
   }
   if (c.grid_ny < 1 || c.grid_ny > kMaxGridCells) {
     return FieldError("grid_ny", "must be from 1 to " + std::to_string(kMaxGridCells), c.grid_ny);
+  }
+  // The exact correction is made per grid, with FASTSIM on each of its nodes.
+  if (c.correction == FastsimCorrection::kExact && c.grid_nx * c.grid_ny > kMaxCorrectedGridCells) {
+    return "grid_nx, grid_ny: at most " + std::to_string(kMaxCorrectedGridCells) +
+           " cells with FASTSIM corrected to the exact theory (got " +
+           std::to_string(c.grid_nx * c.grid_ny) + "; the uncorrected model takes up to " +
+           std::to_string(kMaxGridCells) + " x " + std::to_string(kMaxGridCells) + ")";
   }
   const bool axes = c.a_m || c.b_m;
   const bool hertz =

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <numbers>
@@ -80,25 +80,48 @@ ExactCorrection::ExactCorrection(int nx, int ny, TractionBound bound) : delta_(k
   }
 }
 
+namespace {
+
+using CorrectionKey = std::tuple<int, int, TractionBound>;
+using KeptCorrection = std::pair<CorrectionKey, std::shared_ptr<const ExactCorrection>>;
+
+// The process's corrections, oldest first.
+struct Made {
+  std::mutex mutex;
+  std::deque<KeptCorrection> kept;  // under mutex
+};
+Made& ProcessMade() {
+  static Made made;
+  return made;
+}
+
+}  // namespace
+
 const ExactCorrection& ExactCorrection::For(int nx, int ny, TractionBound bound) {
-  using Key = std::tuple<int, int, TractionBound>;
-  using Entry = std::pair<Key, const ExactCorrection*>;
-  const Key key{nx, ny, bound};
+  const CorrectionKey key{nx, ny, bound};
   // The thread's last ones first, without the lock: a simulation asks for the same grid at every
-  // evaluation.
-  return *KeptPerThread<Entry, 2>(
-              [&](const Entry& e) { return e.first == key; },
+  // evaluation. A thread's entry shares the correction, so that the process may drop it.
+  return *KeptPerThread<KeptCorrection, 2>(
+              [&](const KeptCorrection& e) { return e.first == key; },
               [&] {
-                static std::mutex mutex;
-                static std::map<Key, std::unique_ptr<const ExactCorrection>> made;
-                const std::lock_guard<std::mutex> lock(mutex);
-                auto& entry = made[key];
-                if (!entry) {
-                  entry = std::make_unique<const ExactCorrection>(nx, ny, bound);
+                Made& made = ProcessMade();
+                const std::lock_guard<std::mutex> lock(made.mutex);
+                for (const KeptCorrection& e : made.kept) {
+                  if (e.first == key) return e;
                 }
-                return Entry{key, entry.get()};
+                if (made.kept.size() == static_cast<size_t>(kKeptCorrections)) {
+                  made.kept.pop_front();
+                }
+                made.kept.emplace_back(key, std::make_shared<const ExactCorrection>(nx, ny, bound));
+                return made.kept.back();
               })
               .second;
+}
+
+int ExactCorrection::KeptCount() {
+  Made& made = ProcessMade();
+  const std::lock_guard<std::mutex> lock(made.mutex);
+  return static_cast<int>(made.kept.size());
 }
 
 FastsimTotals ExactCorrection::Corrected(const FastsimTotals& fastsim, const FastsimInput& in,

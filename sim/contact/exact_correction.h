@@ -52,12 +52,20 @@ struct NormalisedTotals {
   double fx = 0, fy = 0, mz = 0;
 };
 
+// The largest FASTSIM grid (cells) the correction is made for, and how many grids a process keeps.
+inline constexpr int kMaxCorrectedGridCells = 10000;
+inline constexpr int kKeptCorrections = 8;
+
 // The correction for one FASTSIM grid and traction bound: exact - FASTSIM at every node.
 class ExactCorrection {
  public:
-  // Made once per grid and bound in a process (12,012 FASTSIM evaluations, 20-60 ms) and
-  // kept for the process's life; thread-safe.
+  // Made once per grid and bound (12,012 FASTSIM evaluations: 8 ms at 6 x 6, 56 ms at 20 x 20,
+  // about 0.3 s at kMaxCorrectedGridCells). A process keeps the last kKeptCorrections made, so
+  // that requests over many grids cannot fill its memory (each is 290 kB), and each thread its
+  // last two. The reference holds until the thread's next call for another grid; thread-safe.
   static const ExactCorrection& For(int nx, int ny, TractionBound bound);
+  // How many the process keeps now (at most kKeptCorrections).
+  static int KeptCount();
 
   // `fastsim` is FASTSIM's result for the rolling `in` (its ellipse, load, friction, material and
   // creepages) with `coefficients` its Kalker coefficients; returns it corrected, work_global_n

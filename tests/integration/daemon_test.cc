@@ -227,44 +227,50 @@ TEST_F(DaemonTest, EvaluateContactAnswersAsTheCli) {
 TEST_F(DaemonTest, EvaluateContactRejectsBadInputNamingTheField) {
   auto channel = grpc::CreateChannel(daemon_->address(), grpc::InsecureChannelCredentials());
   auto stub = wheelwear::v1::Wheelwear::NewStub(channel);
-  wheelwear::v1::EvaluateContactRequest request;
-  request.set_normal_force_n(-1);
-  request.mutable_ellipse()->set_a_m(0.005);
-  request.mutable_ellipse()->set_b_m(0.005);
-  wheelwear::v1::EvaluateContactResponse response;
-  {
+  // A valid request but for one change at a time.
+  auto answer = [&](void (*change)(wheelwear::v1::EvaluateContactRequest*)) {
+    wheelwear::v1::EvaluateContactRequest request;
+    request.set_normal_force_n(5e4);
+    request.mutable_ellipse()->set_a_m(0.005);
+    request.mutable_ellipse()->set_b_m(0.005);
+    change(&request);
+    wheelwear::v1::EvaluateContactResponse response;
     grpc::ClientContext context;
-    const grpc::Status s = stub->EvaluateContact(&context, request, &response);
-    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-    EXPECT_THAT(s.error_message(), HasSubstr("normal_force_n"));
+    return stub->EvaluateContact(&context, request, &response);
+  };
+  const struct {
+    void (*change)(wheelwear::v1::EvaluateContactRequest*);
+    grpc::StatusCode code;
+    const char* message;
+  } cases[] = {
+      {[](wheelwear::v1::EvaluateContactRequest* r) { r->set_normal_force_n(-1); },
+       grpc::StatusCode::INVALID_ARGUMENT, "normal_force_n"},
+      {[](wheelwear::v1::EvaluateContactRequest* r) {
+         r->set_creep_force_model(static_cast<wheelwear::v1::CreepForceModel>(9));
+       },
+       grpc::StatusCode::INVALID_ARGUMENT, "creep_force_model: must be CREEP_FORCE_MODEL_"},
+      // Finite, but far beyond rolling, where FASTSIM's tractions would overflow to NaN.
+      {[](wheelwear::v1::EvaluateContactRequest* r) { r->set_creep_x(1e300); },
+       grpc::StatusCode::INVALID_ARGUMENT, "creep_x: must be finite and at most 1e3 in size"},
+      // Beyond the exact correction's grids (made per grid, FASTSIM on each of its 12,012 nodes).
+      {[](wheelwear::v1::EvaluateContactRequest* r) {
+         r->set_grid_nx(200);
+         r->set_grid_ny(100);
+       },
+       grpc::StatusCode::INVALID_ARGUMENT, "grid_nx, grid_ny: at most 10000 cells"},
+      {[](wheelwear::v1::EvaluateContactRequest* r) {
+         r->mutable_hertz()->set_rolling_radius_m(0.42);
+         r->mutable_hertz()->set_wheel_transverse_radius_m(-0.2);
+         r->mutable_hertz()->set_rail_transverse_radius_m(0.3);
+       },
+       grpc::StatusCode::FAILED_PRECONDITION, "conformal"},
+  };
+  for (const auto& c : cases) {
+    const grpc::Status s = answer(c.change);
+    EXPECT_EQ(s.error_code(), c.code) << c.message;
+    EXPECT_THAT(s.error_message(), HasSubstr(c.message));
   }
-  request.set_normal_force_n(5e4);
-  request.set_creep_force_model(static_cast<wheelwear::v1::CreepForceModel>(9));
-  {
-    grpc::ClientContext context;
-    const grpc::Status s = stub->EvaluateContact(&context, request, &response);
-    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-    EXPECT_THAT(s.error_message(), HasSubstr("creep_force_model: must be CREEP_FORCE_MODEL_"));
-  }
-  request.set_creep_force_model(wheelwear::v1::CREEP_FORCE_MODEL_UNSPECIFIED);
-  // Finite, but far beyond rolling, where FASTSIM's tractions would overflow to NaN.
-  request.set_creep_x(1e300);
-  {
-    grpc::ClientContext context;
-    const grpc::Status s = stub->EvaluateContact(&context, request, &response);
-    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-    EXPECT_THAT(s.error_message(), HasSubstr("creep_x: must be finite and at most 1e3 in size"));
-  }
-  request.set_creep_x(0);
-  request.mutable_hertz()->set_rolling_radius_m(0.42);
-  request.mutable_hertz()->set_wheel_transverse_radius_m(-0.2);
-  request.mutable_hertz()->set_rail_transverse_radius_m(0.3);
-  {
-    grpc::ClientContext context;
-    const grpc::Status s = stub->EvaluateContact(&context, request, &response);
-    EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
-    EXPECT_THAT(s.error_message(), HasSubstr("conformal"));
-  }
+  EXPECT_TRUE(answer([](wheelwear::v1::EvaluateContactRequest*) {}).ok());
 }
 
 // ComputeContactGeometry answers what `wheelwear geometry --format json` prints for the same

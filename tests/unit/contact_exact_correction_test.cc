@@ -223,6 +223,26 @@ TEST(ExactCorrection, CreepagesNearTheLargestDoubleStayFinite) {
   }
 }
 
+// A process keeps the last kKeptCorrections grids' corrections, so that requests over many grids
+// cannot fill its memory; one dropped and made again corrects as it did, to the bit.
+TEST(ExactCorrection, KeepsTheLastGridsAndMakesADroppedOneAgainAlike) {
+  FastsimInput in = Corrected(Patch(6e-3, 4e-3, 60e3, 0.3));
+  in.creep_x = 1e-3;
+  in.creep_y = -5e-4;
+  in.spin_per_m = 0.3;
+  const FastsimTotals first = Fastsim(2, 3).CalcTotals(in);
+  for (int n = 1; n <= kKeptCorrections + 2; ++n) {
+    (void)Fastsim(n, 2).CalcTotals(in);  // n x 2 grids, cheap to correct
+    EXPECT_LE(ExactCorrection::KeptCount(), kKeptCorrections) << n;
+  }
+  for (int n = 1; n <= 2; ++n) (void)Fastsim(n, 1).CalcTotals(in);  // the thread's own two
+  const FastsimTotals again = Fastsim(2, 3).CalcTotals(in);
+  EXPECT_EQ(again.fx_n, first.fx_n);
+  EXPECT_EQ(again.fy_n, first.fy_n);
+  EXPECT_EQ(again.mz_n_m, first.mz_n_m);
+  EXPECT_EQ(ExactCorrection::KeptCount(), kKeptCorrections);
+}
+
 // The symmetries of rolling hold for the corrected totals off the nodes too.
 TEST(ExactCorrection, KeepsTheSymmetriesOfRolling) {
   const Fastsim fastsim(20, 20);
