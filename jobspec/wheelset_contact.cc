@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <utility>
@@ -268,8 +269,16 @@ PreparedGeometry Prepare(const std::array<profile::Profile, 4>& p,
       const double a = m.scalars[i], b = scalars[i];
       if (!(a == b || (std::isnan(a) && std::isnan(b)))) return false;
     }
+    // Bit for bit (memcmp, several times faster than comparing doubles one by one): a point that
+    // differs only as -0 from 0 makes the geometry again, which is merely slower.
+    auto same_bits = [](const std::vector<double>& a, const std::vector<double>& b) {
+      return a.size() == b.size() &&
+             (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+    };
     for (size_t i = 0; i < p.size(); ++i) {
-      if (m.profiles[i].y_m != p[i].y_m || m.profiles[i].z_m != p[i].z_m) return false;
+      if (!same_bits(m.profiles[i].y_m, p[i].y_m) || !same_bits(m.profiles[i].z_m, p[i].z_m)) {
+        return false;
+      }
     }
     return true;
   };
