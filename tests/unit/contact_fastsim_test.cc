@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/contact/fastsim.h"
+#include "tests/unit/exact_rolling_table.h"
 
 namespace wheelwear::contact {
 namespace {
@@ -16,16 +17,10 @@ constexpr double kN = 80e3;
 constexpr double kMu = 0.3;
 
 FastsimInput Case(double a, double b, double xi, double eta, double phi) {
-  FastsimInput in;
-  in.a_m = a;
-  in.b_m = b;
-  in.normal_force_n = kN;
-  in.friction_coefficient = kMu;
+  FastsimInput in = RollingCase(a, b, kN, kMu, kG, 0.28);
   in.creep_x = xi;
   in.creep_y = eta;
   in.spin_per_m = phi;
-  in.shear_modulus_pa = kG;
-  in.poisson_ratio = 0.28;
   return in;
 }
 
