@@ -439,14 +439,14 @@ std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const Prof
   // need only 6 x 6, which the correction makes as close to it as 10 x 10 (on the 104 held-out
   // cases worst 0.023 and mean 0.0046 mu N, against 0.024 and 0.0037; docs/model.md). The strips of
   // non-Hertzian patches are not corrected and keep 10.
-  const int coarse =
+  const int unset =
       c.vehicle.fastsim_correction == contact::FastsimCorrection::kExact && !c.vehicle.non_hertz
           ? kCorrectedForcesGrid
           : 10;
   const int nx = static_cast<int>(spec.fastsim_grid_nx());
   const int ny = static_cast<int>(spec.fastsim_grid_ny());
-  c.vehicle.fastsim_nx = nx > 0 ? nx : coarse;
-  c.vehicle.fastsim_ny = ny > 0 ? ny : coarse;
+  c.vehicle.fastsim_nx = nx > 0 ? nx : unset;
+  c.vehicle.fastsim_ny = ny > 0 ? ny : unset;
 
   const auto& tr = spec.track();
   const int cls = tr.fra_class() == 0 ? 5 : static_cast<int>(tr.fra_class());

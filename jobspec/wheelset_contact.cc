@@ -87,19 +87,20 @@ bool SolveNonHertz(const Material& m, size_t i, double approach_guess_m, Wheel* 
 // alone, or with `field` its local outputs too (the same totals to the bit).
 contact::FastsimTotals Creep(const Material& m, const contact::Fastsim& fastsim, size_t i,
                              const Wheel& w, contact::FastsimField* field) {
+  auto run = [&](const auto& input) {
+    if (field == nullptr) return fastsim.CalcTotals(input);
+    fastsim.CalcField(input, field);
+    return field->totals;
+  };
   contact::FastsimInput in = Rolling(m, w.creep[i], w.normal_n[i]);
   if (w.kp[i].ok()) {
     contact::StripPatchInput on = contact::OnPatch(in, w.kp[i].patch);
     on.rolling_rate_per_m = m.rolling_rate_per_m;
-    if (field == nullptr) return fastsim.CalcTotals(on);
-    fastsim.CalcField(on, field);
-    return field->totals;
+    return run(on);
   }
   in.a_m = w.hertz[i].patch.a_m;
   in.b_m = w.hertz[i].patch.b_m;
-  if (field == nullptr) return fastsim.CalcTotals(in);
-  fastsim.CalcField(in, field);
-  return field->totals;
+  return run(in);
 }
 
 // The patches at their loads: Hertz or the non-Hertzian patch, FASTSIM's totals, and the wheel's

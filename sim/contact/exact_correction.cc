@@ -132,8 +132,10 @@ FastsimTotals ExactCorrection::Corrected(const FastsimTotals& fastsim, const Fas
   double xi = in.creep_x * c * c * k.c11 / unit;
   double eta = in.creep_y * c * c * k.c22 / unit;
   double phi = in.spin_per_m * c * c * c * k.c23 / unit;
-  // hypot: creepages near the largest double (a speed near zero) must not overflow to inf.
-  const double tau = std::hypot(xi, eta, phi);
+  // Every evaluation passes here: the plain square root, and hypot (slower, no overflow) only
+  // where the squares overflow (creepages near the largest double).
+  double tau = std::sqrt(xi * xi + eta * eta + phi * phi);
+  if (std::isinf(tau)) tau = std::hypot(xi, eta, phi);
   // A creepage too large for a double (a speed near zero) has no direction to interpolate in:
   // the contact is in full slip, and FASTSIM's totals are kept.
   if (!(tau > 0) || !std::isfinite(tau) || !(mu_n > 0)) return fastsim;
