@@ -70,7 +70,7 @@ add_subdirectory(base)      # wheelwear_base: POSIX helpers (running a command)
 add_subdirectory(proto)     # wheelwear_proto: the only target with generated code
 add_subdirectory(sim)       # wheelwear_sim: physics, Eigen only
 add_subdirectory(storage)   # wheelwear_storage: SQLite, knows proto messages
-add_subdirectory(jobspec)   # wheelwear_jobspec: JobSpec / case files to simulation cases
+add_subdirectory(api)       # wheelwear_api: the API messages to and from the physics
 add_subdirectory(server)    # wheelwear_server + wheelweard
 add_subdirectory(client)    # wheelwear_client + wheelwear
 add_subdirectory(fuzz)      # a fuzz target per parser of outside input (no library)

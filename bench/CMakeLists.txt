@@ -1,7 +1,7 @@
 # Benchmarks (Google Benchmark); built with -DWHEELWEAR_BUILD_BENCH=ON, run on purpose:
 #   ./build/bench/contact_bench
 add_executable(contact_bench contact_bench.cc)
-target_link_libraries(contact_bench PRIVATE wheelwear_sim wheelwear_jobspec benchmark::benchmark
+target_link_libraries(contact_bench PRIVATE wheelwear_sim wheelwear_api benchmark::benchmark
   benchmark::benchmark_main)
 wheelwear_project_target(contact_bench)
 
@@ -19,7 +19,7 @@ target_link_libraries(dynamics_bench PRIVATE wheelwear_sim benchmark::benchmark 
 wheelwear_project_target(dynamics_bench)
 
 add_executable(case_bench case_bench.cc)
-target_link_libraries(case_bench PRIVATE wheelwear_jobspec benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(case_bench PRIVATE wheelwear_api benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(case_bench PRIVATE WHEELWEAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 wheelwear_project_target(case_bench)
 

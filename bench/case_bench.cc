@@ -6,7 +6,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 
 namespace wheelwear {
 namespace {
@@ -19,12 +19,12 @@ bool LoadExample(benchmark::State& state, const char* file, const char* folder, 
   std::stringstream text;
   text << in.rdbuf();
   v1::JobSpec spec;
-  if (jobspec::ParseCaseJson(text.str(), &spec) || jobspec::InlineCaseFiles(dir, &spec)) {
+  if (api::ParseCaseJson(text.str(), &spec) || api::InlineCaseFiles(dir, &spec)) {
     state.SkipWithError("case file");
     return false;
   }
   if (spec_edit != nullptr) spec_edit(&spec);
-  if (jobspec::ToCase(spec, jobspec::BuiltinProfiles(), c)) {
+  if (api::ToCase(spec, api::BuiltinProfiles(), c)) {
     state.SkipWithError("case");
     return false;
   }

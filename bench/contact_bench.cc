@@ -5,7 +5,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "jobspec/wheelset_contact.h"
+#include "api/wheelset_contact.h"
 #include "sim/contact/exact_correction.h"
 #include "sim/contact/fastsim.h"
 #include "sim/contact/hertz.h"
@@ -148,10 +148,10 @@ void BM_WheelsetContact(benchmark::State& state) {
   r.set_yaw_rad(2e-3);
   r.set_vertical_load_n(60e3);
   r.set_speed_m_per_s(20);
-  const jobspec::ProfileLookup lookup = jobspec::BuiltinProfiles();
+  const api::ProfileLookup lookup = api::BuiltinProfiles();
   for (auto _ : state) {
     wheelwear::v1::EvaluateWheelsetContactResponse out;
-    benchmark::DoNotOptimize(jobspec::EvaluateWheelsetContact(r, lookup, &out));
+    benchmark::DoNotOptimize(api::EvaluateWheelsetContact(r, lookup, &out));
   }
 }
 BENCHMARK(BM_WheelsetContact)

@@ -13,8 +13,8 @@
 #include <google/protobuf/util/time_util.h>
 #include <grpcpp/grpcpp.h>
 
+#include "api/jobspec.h"
 #include "bench/daemon_fixtures.h"
-#include "jobspec/jobspec.h"
 #include "server/daemon.h"
 #include "sim/simulation/simulation.h"
 #include "wheelwear/v1/service.grpc.pb.h"
@@ -133,7 +133,7 @@ BENCHMARK(BM_JobRunTimeWithWatchers)
     ->Unit(benchmark::kSecond);
 
 // The daemon's own cost per job (issue 23: at most 10 % of a 2 s case): one case run in this
-// process as `wheelwear run` runs it (jobspec::ToCase, simulation::RunCase), against the same
+// process as `wheelwear run` runs it (api::ToCase, simulation::RunCase), against the same
 // case submitted to an in-process daemon on loopback, from SubmitJob until the client has seen
 // the job's last event and its SUCCEEDED state (queueing, the worker, events, storing the
 // history and the snapshots in SQLite). The thesis' 45 mph AAR empty T preset run for 50 s
@@ -145,7 +145,7 @@ void BM_DaemonOverheadPerJob(benchmark::State& state) {
     std::ifstream in(std::string(WHEELWEAR_SOURCE_DIR) + "/examples/thesis/45mph-aar-empty-T.json");
     std::stringstream text;
     text << in.rdbuf();
-    if (wheelwear::jobspec::ParseCaseJson(text.str(), &spec)) {
+    if (wheelwear::api::ParseCaseJson(text.str(), &spec)) {
       state.SkipWithError("case file");
       return;
     }
@@ -161,7 +161,7 @@ void BM_DaemonOverheadPerJob(benchmark::State& state) {
     {
       const auto t0 = Clock::now();
       wheelwear::simulation::Case c;
-      if (wheelwear::jobspec::ToCase(spec, wheelwear::jobspec::BuiltinProfiles(), &c)) {
+      if (wheelwear::api::ToCase(spec, wheelwear::api::BuiltinProfiles(), &c)) {
         state.SkipWithError("case");
         return;
       }

@@ -17,7 +17,7 @@
 #include <benchmark/benchmark.h>
 #include <sqlite3.h>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "server/job_runner.h"
 #include "storage/schema.h"
 #include "storage/stores.h"
@@ -104,8 +104,7 @@ void BM_WearJobBytesPerSimulatedSecond(benchmark::State& state) {
   text << in.rdbuf();
   v1::JobSpec spec;
   simulation::Case c;
-  if (jobspec::ParseCaseJson(text.str(), &spec) ||
-      jobspec::ToCase(spec, jobspec::BuiltinProfiles(), &c)) {
+  if (api::ParseCaseJson(text.str(), &spec) || api::ToCase(spec, api::BuiltinProfiles(), &c)) {
     state.SkipWithError("case");
     return;
   }

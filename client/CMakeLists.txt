@@ -5,7 +5,7 @@ add_library(wheelwear_client STATIC
   wheelset_contact_command.cc)
 target_include_directories(wheelwear_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wheelwear_client
-  PUBLIC wheelwear_proto wheelwear_sim wheelwear_jobspec wheelwear_version CLI11::CLI11
+  PUBLIC wheelwear_proto wheelwear_sim wheelwear_api wheelwear_version CLI11::CLI11
   PUBLIC nlohmann_json::nlohmann_json)
 wheelwear_project_target(wheelwear_client)
 

@@ -26,12 +26,12 @@ profile::Profile ReadProfileFile(const std::string& path, profile::ProfileKind k
 
 void InlineCaseFiles(const std::string& case_file, const std::filesystem::path& case_dir,
                      wheelwear::v1::JobSpec* spec) {
-  if (auto e = jobspec::InlineCaseFiles(case_dir.string(), spec)) {
+  if (auto e = api::InlineCaseFiles(case_dir.string(), spec)) {
     throw CommandError{kExitUsage, case_file + ": " + *e};
   }
 }
 
-jobspec::ProfileLookup LocalProfiles(const std::filesystem::path& case_dir) {
+api::ProfileLookup LocalProfiles(const std::filesystem::path& case_dir) {
   return [case_dir](const std::string& name,
                     profile::ProfileKind kind) -> std::optional<profile::Profile> {
     if (auto p = profile::BuiltinProfile(name)) return p;

@@ -8,7 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "sim/profile/profile.h"
 
 namespace wheelwear::client {
@@ -50,7 +50,7 @@ profile::Profile ReadProfileFile(const std::string& path, profile::ProfileKind k
 
 // Profiles of a local case: built-in names first, then profile files of any format (relative to
 // the case file's folder).
-jobspec::ProfileLookup LocalProfiles(const std::filesystem::path& case_dir);
+api::ProfileLookup LocalProfiles(const std::filesystem::path& case_dir);
 
 // A case's route file (route.file, relative to the case file's folder) read into the spec;
 // a bad one throws CommandError (exit 2) naming `case_file`.

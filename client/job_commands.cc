@@ -13,13 +13,13 @@
 #include <google/protobuf/util/time_util.h>
 #include <nlohmann/json.hpp>
 
+#include "api/jobspec.h"
 #include "client/call.h"
 #include "client/cli.h"
 #include "client/connection.h"
 #include "client/run_outputs.h"
 #include "client/summary.h"
 #include "client/svg_plot.h"
-#include "jobspec/jobspec.h"
 #include "sim/profile/builtin.h"
 #include "sim/profile/measures.h"
 #include "sim/simulation/life.h"
@@ -34,11 +34,11 @@ namespace v1 = wheelwear::v1;
 // The profiles named by files next to the case (not built-ins) travel inline: the daemon cannot
 // read the client's files.
 void InlineLocalProfiles(const std::filesystem::path& case_dir, v1::JobSpec* spec) {
-  for (const jobspec::MutableSpecProfile& s : jobspec::SpecProfiles(spec)) {
+  for (const api::MutableSpecProfile& s : api::SpecProfiles(spec)) {
     v1::ProfileRef* ref = s.ref;
     if (ref->ref_case() != v1::ProfileRef::kName || profile::BuiltinProfile(ref->name())) continue;
     if (auto p = LocalProfiles(case_dir)(ref->name(), s.kind)) {
-      *ref->mutable_inline_() = jobspec::ProfileToProto(*p);
+      *ref->mutable_inline_() = api::ProfileToProto(*p);
     }  // else perhaps stored on the server
   }
 }
@@ -72,7 +72,7 @@ nlohmann::json ResultJson(const v1::Result& r) {
 }
 
 // Profiles a stored job names, from the server (built-ins locally).
-jobspec::ProfileLookup ServerProfiles(const Call& call) {
+api::ProfileLookup ServerProfiles(const Call& call) {
   return [&call](const std::string& name,
                  profile::ProfileKind kind) -> std::optional<profile::Profile> {
     if (auto p = profile::BuiltinProfile(name)) return p;
@@ -80,7 +80,7 @@ jobspec::ProfileLookup ServerProfiles(const Call& call) {
     request.set_name(name);
     v1::Profile stored;
     if (!call.Try(&v1::Wheelwear::Stub::GetProfile, request, &stored).ok()) return std::nullopt;
-    return jobspec::ProfileFromProto(stored, kind);
+    return api::ProfileFromProto(stored, kind);
   };
 }
 
@@ -93,7 +93,7 @@ v1::Job GetJob(const Call& call, const std::string& id) {
 // A stored job's case, its defaults resolved (summary.json needs it).
 simulation::Case JobCase(const Call& call, const v1::Job& job) {
   simulation::Case c;
-  if (auto error = jobspec::ToCase(job.spec(), ServerProfiles(call), &c)) {
+  if (auto error = api::ToCase(job.spec(), ServerProfiles(call), &c)) {
     throw CommandError{kExitUnreachable, "job " + job.job_id() + ": " + *error};
   }
   return c;
@@ -127,7 +127,7 @@ void ReadWearDepth(const Call& call, const std::string& job_id, simulation::Case
   auto reader = call.stub->GetWearDepth(&context, request);
   v1::WearDepth d;
   std::optional<std::string> error;
-  while (!error && reader->Read(&d)) error = jobspec::AddWearDepth(d, r);
+  while (!error && reader->Read(&d)) error = api::AddWearDepth(d, r);
   if (error) {
     context.TryCancel();
     throw CommandError{kExitUnreachable, "job " + job_id + ": its wear depth: " + *error};
@@ -185,7 +185,7 @@ simulation::CaseResult StoredRun(const Call& call, const v1::Job& job, const v1:
 size_t FetchLife(const Call& call, const v1::Job& job, const v1::Result& stored,
                  const std::string& out_dir) {
   const simulation::Case c = JobCase(call, job);
-  simulation::LifeResult life = jobspec::LifeFromProto(stored.life());
+  simulation::LifeResult life = api::LifeFromProto(stored.life());
   std::vector<simulation::LifeStep>& steps = life.samples[0].steps;
   for (int w = 0; w < 4; ++w) {
     v1::GetWearHistoryRequest h;
@@ -512,8 +512,7 @@ void RegisterJobCommands(CLI::App& app, const GlobalOptions& global) {
       "2 bad case (the line names the field), 3 server unreachable.");
   submit->callback([&global, so]() {
     v1::SubmitJobRequest request;
-    if (auto error =
-            jobspec::ParseCaseJson(ReadFileOrThrow(so->case_file), request.mutable_spec())) {
+    if (auto error = api::ParseCaseJson(ReadFileOrThrow(so->case_file), request.mutable_spec())) {
       throw CommandError{kExitUsage, so->case_file + ": " + *error};
     }
     const auto dir = std::filesystem::path(so->case_file).parent_path();
@@ -783,7 +782,7 @@ void RegisterJobCommands(CLI::App& app, const GlobalOptions& global) {
     const auto kind =
         uo->kind == "rail" ? profile::ProfileKind::kRail : profile::ProfileKind::kWheel;
     v1::UploadProfileRequest request;
-    *request.mutable_profile() = jobspec::ProfileToProto(ReadProfileFile(uo->file, kind, uo->name));
+    *request.mutable_profile() = api::ProfileToProto(ReadProfileFile(uo->file, kind, uo->name));
     request.set_overwrite(uo->overwrite);
     Call call = Connect(global);
     v1::Profile stored;

@@ -13,9 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/jobspec.h"
 #include "client/cli.h"
 #include "client/run_outputs.h"
-#include "jobspec/jobspec.h"
 #include "sim/profile/builtin.h"
 
 namespace wheelwear::client {
@@ -41,7 +41,7 @@ void RunLifeCase(const RunOptions& o, const simulation::Case& c, const wheelwear
         return true;
       });
   if (tty) std::fprintf(stderr, "\n");
-  WriteLifeOutputs(life, jobspec::ToResult(life), c, spec, o.out_dir);
+  WriteLifeOutputs(life, api::ToResult(life), c, spec, o.out_dir);
   std::printf("%s: %s%s; %zu steps, %d runs;", o.case_file.c_str(),
               simulation::OutcomeName(life.outcome),
               life.reason.empty() ? "" : (" (" + life.reason + ")").c_str(),
@@ -60,14 +60,14 @@ void RunLifeCase(const RunOptions& o, const simulation::Case& c, const wheelwear
 
 void RunCase(const RunOptions& o) {
   wheelwear::v1::JobSpec spec;
-  if (auto e = jobspec::ParseCaseJson(ReadFileOrThrow(o.case_file), &spec)) {
+  if (auto e = api::ParseCaseJson(ReadFileOrThrow(o.case_file), &spec)) {
     throw CommandError{kExitUsage, o.case_file + ": " + *e};
   }
   if (o.no_wear) spec.set_dynamics_only(true);
   simulation::Case c;
   const auto case_dir = std::filesystem::path(o.case_file).parent_path();
   InlineCaseFiles(o.case_file, case_dir, &spec);
-  if (auto e = jobspec::ToCase(spec, LocalProfiles(case_dir), &c)) {
+  if (auto e = api::ToCase(spec, LocalProfiles(case_dir), &c)) {
     throw CommandError{kExitUsage, o.case_file + ": " + *e};
   }
   std::error_code ec;
@@ -95,7 +95,7 @@ void RunCase(const RunOptions& o) {
   };
   const simulation::CaseResult r = simulation::RunCase(c, progress);
   if (tty) std::fprintf(stderr, "\n");
-  WriteRunOutputs(r, jobspec::ToResult(r, !c.dynamics_only), c, spec, o.out_dir);
+  WriteRunOutputs(r, api::ToResult(r, !c.dynamics_only), c, spec, o.out_dir);
   std::printf(
       "%s: %s%s; max lateral front %.2f mm, rear %.2f mm; flange contact front %.1f %%, rear "
       "%.1f %% of the time; outputs in %s\n",

@@ -9,9 +9,9 @@
 #include <google/protobuf/util/json_util.h>
 #include <nlohmann/json.hpp>
 
+#include "api/jobspec.h"
 #include "client/call.h"
 #include "client/cli.h"
-#include "jobspec/jobspec.h"
 
 namespace wheelwear::client {
 namespace {
@@ -48,7 +48,7 @@ v1::SubmitSweepRequest ReadSweepFile(const std::string& path) {
   if (!status.ok()) {
     throw CommandError{kExitUsage, path + ": " + std::string(status.message())};
   }
-  if (auto error = jobspec::ParseCaseJson(base, request.mutable_base())) {
+  if (auto error = api::ParseCaseJson(base, request.mutable_base())) {
     throw CommandError{kExitUsage, path + ": base." + *error};
   }
   InlineCaseFiles(path, std::filesystem::path(path).parent_path(), request.mutable_base());

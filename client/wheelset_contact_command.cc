@@ -11,9 +11,9 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include "api/wheelset_contact.h"
 #include "client/call.h"
 #include "client/cli.h"
-#include "jobspec/wheelset_contact.h"
 #include "sim/geometry/wheelset_geometry.h"
 #include "sim/profile/builtin.h"
 
@@ -36,7 +36,7 @@ struct WheelsetContactOptions : WheelsetOptions {
 v1::ProfileRef Ref(const std::string& arg, profile::ProfileKind kind) {
   v1::ProfileRef ref;
   if (!profile::BuiltinProfile(arg) && std::filesystem::is_regular_file(arg)) {
-    *ref.mutable_inline_() = jobspec::ProfileToProto(ReadProfileFile(arg, kind, arg));
+    *ref.mutable_inline_() = api::ProfileToProto(ReadProfileFile(arg, kind, arg));
   } else {
     ref.set_name(arg);
   }
@@ -109,8 +109,7 @@ void RunWheelsetContact(const WheelsetContactOptions& o, const GlobalOptions& gl
   const char* env = std::getenv("WHEELWEAR_SERVER");
   if (global.server || (env != nullptr && *env != '\0')) {
     response = Connect(global).Unary(&v1::Wheelwear::Stub::EvaluateWheelsetContact, request);
-  } else if (auto e =
-                 jobspec::EvaluateWheelsetContact(request, jobspec::BuiltinProfiles(), &response)) {
+  } else if (auto e = api::EvaluateWheelsetContact(request, api::BuiltinProfiles(), &response)) {
     throw CommandError{kExitUsage, *e};
   }
   if (o.format == "json") {

@@ -7,14 +7,14 @@ set(WHEELWEAR_FUZZ_SECONDS 20 CACHE STRING "seconds ctest fuzzes each target (WH
 
 # target -> the library it needs, and the longest input worth trying.
 set(fuzz_targets
-  "case_json:wheelwear_jobspec:4096"
+  "case_json:wheelwear_api:4096"
   "submit_request:wheelwear_server:4096"
   "sweep_request:wheelwear_server:4096"
-  "route_json:wheelwear_jobspec:4096"
+  "route_json:wheelwear_api:4096"
   "measured_track:wheelwear_sim:4096"
   "profile_file:wheelwear_sim:20000"
   "stored_blobs:wheelwear_storage:20000"
-  "wheelset_contact_request:wheelwear_jobspec:4096")
+  "wheelset_contact_request:wheelwear_api:4096")
 
 add_custom_target(fuzz_all)
 foreach(entry ${fuzz_targets})

@@ -2,8 +2,8 @@
 // InlineCaseFiles reads it, then validated and built as part of a tangent-track case.
 #include <google/protobuf/stubs/logging.h>
 
+#include "api/jobspec.h"
 #include "fuzz/fuzz.h"
-#include "jobspec/jobspec.h"
 
 WHEELWEAR_FUZZ_QUIET_PROTOBUF;
 
@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   spec.set_dynamics_only(true);
   *spec.mutable_route() = route;
   simulation::Case c;
-  if (auto error = jobspec::ToCase(spec, jobspec::BuiltinProfiles(), &c)) {
+  if (auto error = api::ToCase(spec, api::BuiltinProfiles(), &c)) {
     fuzz::ExpectMessage(*error, "ToCase");
   }
   return 0;

@@ -2,8 +2,8 @@
 // protobuf): its labels, then its spec converted to a case (the daemon's order).
 #include <google/protobuf/stubs/logging.h>
 
+#include "api/jobspec.h"
 #include "fuzz/fuzz.h"
-#include "jobspec/jobspec.h"
 #include "server/request_checks.h"
 #include "wheelwear/v1/service.pb.h"
 
@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
     return 0;
   }
   simulation::Case c;
-  if (auto error = jobspec::ToCase(request.spec(), jobspec::BuiltinProfiles(), &c)) {
+  if (auto error = api::ToCase(request.spec(), api::BuiltinProfiles(), &c)) {
     fuzz::ExpectMessage(*error, "ToCase");
   }
   return 0;

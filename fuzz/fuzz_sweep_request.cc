@@ -2,8 +2,8 @@
 // whose base is a case, expanded into its combinations, each validated as a case.
 #include <google/protobuf/stubs/logging.h>
 
+#include "api/jobspec.h"
 #include "fuzz/fuzz.h"
-#include "jobspec/jobspec.h"
 #include "server/sweep_expansion.h"
 
 WHEELWEAR_FUZZ_QUIET_PROTOBUF;
@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   if (!fuzz::ParseJson(fuzz::Text(data, size), &request)) return 0;
   const server::SpecCheck check = [](const v1::JobSpec& spec, const std::string& field) {
     simulation::Case c;
-    if (auto error = jobspec::ToCase(spec, jobspec::BuiltinProfiles(), &c)) {
+    if (auto error = api::ToCase(spec, api::BuiltinProfiles(), &c)) {
       return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, field + *error);
     }
     return grpc::Status::OK;

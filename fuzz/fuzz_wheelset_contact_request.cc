@@ -2,8 +2,8 @@
 // then the evaluation itself for whatever passes it (built-in and inline profiles).
 #include <google/protobuf/stubs/logging.h>
 
+#include "api/wheelset_contact.h"
 #include "fuzz/fuzz.h"
-#include "jobspec/wheelset_contact.h"
 #include "wheelwear/v1/contact.pb.h"
 
 WHEELWEAR_FUZZ_QUIET_PROTOBUF;
@@ -13,8 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   v1::EvaluateWheelsetContactRequest request;
   if (!request.ParseFromArray(data, static_cast<int>(size))) return 0;
   v1::EvaluateWheelsetContactResponse response;
-  if (auto error =
-          jobspec::EvaluateWheelsetContact(request, jobspec::BuiltinProfiles(), &response)) {
+  if (auto error = api::EvaluateWheelsetContact(request, api::BuiltinProfiles(), &response)) {
     fuzz::ExpectMessage(*error, "EvaluateWheelsetContact");
   }
   return 0;

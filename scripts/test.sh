@@ -58,7 +58,7 @@ if [ "$tidy" = ON ]; then
   cmake --build "$build_dir" -j 2 --target wheelwear_proto
   base=${WHEELWEAR_TIDY_BASE:-$(git rev-parse -q --verify HEAD~30 || git rev-list --max-parents=0 HEAD)}
   mapfile -t files < <(git diff --name-only --diff-filter=d "$base" HEAD -- \
-    'base/*.cc' 'sim/*.cc' 'jobspec/*.cc' 'storage/*.cc' 'server/*.cc' 'client/*.cc')
+    'base/*.cc' 'sim/*.cc' 'api/*.cc' 'storage/*.cc' 'server/*.cc' 'client/*.cc')
   if [ "${#files[@]}" -eq 0 ]; then
     echo "clang-tidy: no first-party source changed since $base"
     exit 0

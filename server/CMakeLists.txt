@@ -5,7 +5,7 @@ add_library(wheelwear_server STATIC
   slurm.cc slurm_executor.cc sweep_expansion.cc watch_reactor.cc worker.cc)
 target_include_directories(wheelwear_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wheelwear_server
-  PUBLIC wheelwear_proto wheelwear_storage wheelwear_sim wheelwear_jobspec wheelwear_version
+  PUBLIC wheelwear_proto wheelwear_storage wheelwear_sim wheelwear_api wheelwear_version
   PRIVATE wheelwear_base gRPC::grpc++_reflection spdlog::spdlog nlohmann_json::nlohmann_json)
 wheelwear_project_target(wheelwear_server)
 

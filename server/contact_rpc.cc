@@ -3,7 +3,7 @@
 #include <array>
 #include <cmath>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "sim/contact/evaluate.h"
 #include "sim/geometry/wheelset_geometry.h"
 
@@ -26,8 +26,8 @@ grpc::Status EvaluateContact(const wheelwear::v1::EvaluateContactRequest& reques
   c.bound = request.bound() == wheelwear::v1::TRACTION_BOUND_ELLIPTIC
                 ? contact::TractionBound::kElliptic
                 : contact::TractionBound::kParabolic;
-  if (auto error = jobspec::ToFastsimCorrection(request.creep_force_model(), "creep_force_model",
-                                                &c.correction)) {
+  if (auto error = api::ToFastsimCorrection(request.creep_force_model(), "creep_force_model",
+                                            &c.correction)) {
     return {grpc::StatusCode::INVALID_ARGUMENT, *error};
   }
   if (request.has_ellipse()) {
@@ -83,13 +83,13 @@ void ToProto(const geometry::SideContact& s, v1::ContactPoint* p) {
 }  // namespace
 
 grpc::Status ComputeContactGeometry(const v1::ComputeContactGeometryRequest& request,
-                                    const jobspec::ProfileLookup& lookup,
+                                    const api::ProfileLookup& lookup,
                                     v1::ComputeContactGeometryResponse* response) {
   auto invalid = [](const std::string& m) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, m);
   };
   geometry::TrackSetup track;
-  if (auto e = jobspec::ToTrackSetup(request.track(), &track)) return invalid(*e);
+  if (auto e = api::ToTrackSetup(request.track(), &track)) return invalid(*e);
   geometry::GeometryOptions options;
   options.max_shift_m = request.max_shift_m() != 0 ? request.max_shift_m() : 0.015;
   options.shift_step_m = request.shift_step_m() != 0 ? request.shift_step_m() : 1e-4;
@@ -103,8 +103,8 @@ grpc::Status ComputeContactGeometry(const v1::ComputeContactGeometryRequest& req
   }
   std::array<profile::Profile, 4> p;
   if (auto e =
-          jobspec::ResolveWheelsetProfiles(request.left_wheel(), request.right_wheel(),
-                                           request.left_rail(), request.right_rail(), lookup, &p)) {
+          api::ResolveWheelsetProfiles(request.left_wheel(), request.right_wheel(),
+                                       request.left_rail(), request.right_rail(), lookup, &p)) {
     return invalid(*e);
   }
   const geometry::WheelsetGeometry g(p[0], p[1], p[2], p[3], track, options);

@@ -5,7 +5,7 @@
 
 #include <grpcpp/support/status.h>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "wheelwear/v1/contact.pb.h"
 
 namespace wheelwear::server {
@@ -19,7 +19,7 @@ grpc::Status EvaluateContact(const wheelwear::v1::EvaluateContactRequest& reques
 // equivalent conicity. Profiles by name come from `lookup`; an unset right profile is the left
 // one (each profile is in its own frame). INVALID_ARGUMENT naming the field for bad input.
 grpc::Status ComputeContactGeometry(const wheelwear::v1::ComputeContactGeometryRequest& request,
-                                    const jobspec::ProfileLookup& lookup,
+                                    const api::ProfileLookup& lookup,
                                     wheelwear::v1::ComputeContactGeometryResponse* response);
 
 }  // namespace wheelwear::server

@@ -1,6 +1,6 @@
 #include <spdlog/spdlog.h>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "server/job_manager.h"
 #include "server/job_runner.h"
 #include "storage/stores.h"
@@ -52,7 +52,7 @@ std::optional<LocalRun> JobManager::BeginLocalRun(const std::string& id) {
     if (!storage::JobStore(db_).Get(id, &job).ok() || !runnable()) return std::nullopt;
   }
   // Read without the lock: validating a spec smooths its profiles.
-  const std::optional<std::string> invalid = jobspec::ToCase(job.spec(), Profiles(), &run.c);
+  const std::optional<std::string> invalid = api::ToCase(job.spec(), Profiles(), &run.c);
   std::lock_guard lock(mu_);
   // Cancelled (or deleted) while its spec was being read: a queued job's cancellation is final.
   if (!storage::JobStore(db_).Get(id, &job).ok() || !runnable()) return std::nullopt;

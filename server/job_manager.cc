@@ -6,7 +6,7 @@
 #include <google/protobuf/util/time_util.h>
 #include <spdlog/spdlog.h>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "server/local_executor.h"
 #include "server/request_checks.h"
 #include "server/slurm_executor.h"
@@ -90,7 +90,7 @@ JobManager::Reading::Reading(JobManager* m) : lock_(m->read_mu_), db_(m->reader_
 // Profiles by name: built-in ones first, then those uploaded to the database. Takes mu_ for the
 // database read only, so validating a spec (which smooths profiles) holds nobody up; callers must
 // not hold mu_.
-jobspec::ProfileLookup JobManager::Profiles() {
+api::ProfileLookup JobManager::Profiles() {
   return [this](const std::string& name,
                 profile::ProfileKind kind) -> std::optional<profile::Profile> {
     if (auto p = profile::BuiltinProfile(name)) return p;
@@ -99,7 +99,7 @@ jobspec::ProfileLookup JobManager::Profiles() {
       const Reading reading(this);
       if (!storage::ProfileStore(reading.db()).Get(name, &stored).ok()) return std::nullopt;
     }
-    return jobspec::ProfileFromProto(stored, kind);
+    return api::ProfileFromProto(stored, kind);
   };
 }
 
@@ -124,7 +124,7 @@ grpc::Status JobManager::CheckLimits(const v1::JobSpec& spec, const std::string&
                 std::to_string(options_.max_simulated_time_s) + " s (--max-simulated-time-s; got " +
                 std::to_string(spec.simulated_time_s()) + ")"};
   }
-  for (const jobspec::SpecProfile& p : jobspec::SpecProfiles(spec)) {
+  for (const api::SpecProfile& p : api::SpecProfiles(spec)) {
     const v1::ProfileRef* ref = p.ref;
     if (ref->ref_case() == v1::ProfileRef::kInline &&
         static_cast<size_t>(ref->inline_().y_m_size()) > options_.max_profile_points) {
@@ -142,7 +142,7 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* jo
   if (grpc::Status s = CheckLabels(request.labels(), 0); !s.ok()) return s;
   // Validate the whole spec before accepting it; profiles by name may be built-in or stored.
   simulation::Case c;
-  if (auto error = jobspec::ToCase(request.spec(), Profiles(), &c)) {
+  if (auto error = api::ToCase(request.spec(), Profiles(), &c)) {
     return {grpc::StatusCode::INVALID_ARGUMENT, "spec." + *error};
   }
   std::lock_guard lock(mu_);
@@ -257,7 +257,7 @@ grpc::Status JobManager::SubmitSweep(const v1::SubmitSweepRequest& request, v1::
   const auto check = [&](const v1::JobSpec& spec, const std::string& field) -> grpc::Status {
     if (grpc::Status s = CheckLimits(spec, field); !s.ok()) return s;
     simulation::Case c;
-    if (auto error = jobspec::ToCase(spec, lookup, &c)) {
+    if (auto error = api::ToCase(spec, lookup, &c)) {
       return {grpc::StatusCode::INVALID_ARGUMENT, field + *error};
     }
     return grpc::Status::OK;

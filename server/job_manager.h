@@ -20,7 +20,7 @@
 
 #include <grpcpp/support/status.h>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "server/event_hub.h"
 #include "server/executor.h"
 #include "server/slurm.h"
@@ -123,7 +123,7 @@ class JobManager final : private JobHost, private LockedJobs {
                           v1::ReportWorkResponse* response);
 
   // Profiles by name: built-ins, then stored ones. Call without mu_ held.
-  jobspec::ProfileLookup Profiles();
+  api::ProfileLookup Profiles();
 
   // Stops taking jobs, asks running ones to stop, waits for the workers.
   void Shutdown();

@@ -2,7 +2,7 @@
 
 #include <google/protobuf/util/time_util.h>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "server/job_manager.h"
 #include "server/request_checks.h"
 #include "sim/profile/builtin.h"
@@ -187,7 +187,7 @@ std::optional<std::string> JobManager::JobUsingProfile(const std::string& name) 
     std::vector<v1::Job> jobs;
     storage::JobStore(db_).List(f, &jobs);
     for (const auto& j : jobs) {
-      for (const jobspec::SpecProfile& p : jobspec::SpecProfiles(j.spec())) {
+      for (const api::SpecProfile& p : api::SpecProfiles(j.spec())) {
         if (p.ref->ref_case() == v1::ProfileRef::kName && p.ref->name() == name) return j.job_id();
       }
     }
@@ -224,9 +224,9 @@ grpc::Status JobManager::UploadProfile(const v1::UploadProfileRequest& request,
     return {grpc::StatusCode::ALREADY_EXISTS,
             "profile.name: \"" + in.name() + "\" is a built-in profile"};
   }
-  const profile::Profile p = jobspec::ProfileFromProto(in, in.kind() == v1::PROFILE_KIND_RAIL
-                                                               ? profile::ProfileKind::kRail
-                                                               : profile::ProfileKind::kWheel);
+  const profile::Profile p =
+      api::ProfileFromProto(in, in.kind() == v1::PROFILE_KIND_RAIL ? profile::ProfileKind::kRail
+                                                                   : profile::ProfileKind::kWheel);
   if (auto error = profile::ValidateProfile(p)) {
     return {grpc::StatusCode::INVALID_ARGUMENT, "profile: " + *error};
   }
@@ -246,7 +246,7 @@ grpc::Status JobManager::UploadProfile(const v1::UploadProfileRequest& request,
 
 grpc::Status JobManager::GetProfile(const std::string& name, v1::Profile* out) {
   if (auto p = profile::BuiltinProfile(name)) {
-    *out = jobspec::ProfileToProto(*p);
+    *out = api::ProfileToProto(*p);
     return grpc::Status::OK;
   }
   const Reading reading(this);

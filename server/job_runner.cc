@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <optional>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "sim/simulation/life.h"
 
 namespace wheelwear::server {
@@ -164,7 +164,7 @@ bool LifeCheckpointFromProto(const v1::LifeCheckpoint& p, const simulation::Case
     k.wear_factor = ps.wear_factor();
     k.runs = static_cast<int>(ps.runs());
     for (const v1::LifeCheckpoint::Step& x : ps.steps()) {
-      simulation::LifeStep& step = k.steps.emplace_back(jobspec::LifeStepFromProto(x.step()));
+      simulation::LifeStep& step = k.steps.emplace_back(api::LifeStepFromProto(x.step()));
       step.distance_m = x.distance_m();
       if (x.profiles_size() == 0) continue;
       if (x.profiles_size() != 4) return false;
@@ -206,7 +206,7 @@ v1::EngineCheckpoint CheckpointToProto(const simulation::LifeCheckpoint& cp) {
     ps->set_runs(static_cast<std::uint32_t>(k.runs));
     for (const simulation::LifeStep& step : k.steps) {
       v1::LifeCheckpoint::Step* x = ps->add_steps();
-      *x->mutable_step() = jobspec::ToLifeStep(step);
+      *x->mutable_step() = api::ToLifeStep(step);
       x->set_distance_m(step.distance_m);
       if (step.profiles[0].y_m.empty()) continue;
       for (const profile::Profile& q : step.profiles) {
@@ -280,7 +280,7 @@ void SendHistory(const simulation::CaseResult& r, const std::function<bool(v1::J
 
 // A wear run's depth along each wheel's profile, in stretches as small as the history's chunks.
 void SendWearDepth(const simulation::CaseResult& r, const std::function<bool(v1::JobEvent)>& sink) {
-  for (v1::WearDepth& d : jobspec::ToWearDepth(r, kHistoryChunkValues)) {
+  for (v1::WearDepth& d : api::ToWearDepth(r, kHistoryChunkValues)) {
     v1::JobEvent e;
     *e.mutable_wear_depth() = std::move(d);
     sink(std::move(e));  // sent whole, as the history
@@ -366,7 +366,7 @@ JobRunOutcome RunLifeJob(const simulation::Case& c, const JobEventSink& run_sink
       engine);
   JobRunOutcome out;
   out.cancelled = stopped_by_sink || life.reason == "cancelled";
-  EndEvents(jobspec::ToResult(life), &out);
+  EndEvents(api::ToResult(life), &out);
   return out;
 }
 
@@ -445,7 +445,7 @@ JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& run_sink,
     SendHistory(r, sink);
     if (!c.dynamics_only) SendWearDepth(r, sink);
   }
-  EndEvents(jobspec::ToResult(r, !c.dynamics_only), &out);
+  EndEvents(api::ToResult(r, !c.dynamics_only), &out);
   return out;
 }
 

@@ -6,7 +6,7 @@
 #include <mutex>
 #include <random>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 
 namespace wheelwear::server {
 namespace {
@@ -62,7 +62,7 @@ grpc::Status CheckLabels(const google::protobuf::Map<std::string, std::string>& 
 }
 
 void WithoutInlinePoints(v1::Job* job) {
-  for (const jobspec::MutableSpecProfile& p : jobspec::SpecProfiles(job->mutable_spec())) {
+  for (const api::MutableSpecProfile& p : api::SpecProfiles(job->mutable_spec())) {
     v1::ProfileRef* ref = p.ref;
     if (ref->has_inline_()) {
       ref->mutable_inline_()->clear_y_m();

@@ -1,4 +1,4 @@
-// Checks of requests beyond the validity of a spec (jobspec/ checks that), and the small
+// Checks of requests beyond the validity of a spec (api/ checks that), and the small
 // helpers the lifecycle's files share: ids, time, what listings leave out.
 #pragma once
 

@@ -4,7 +4,7 @@
 
 #include <google/protobuf/util/time_util.h>
 
-#include "jobspec/wheelset_contact.h"
+#include "api/wheelset_contact.h"
 #include "server/auth.h"
 #include "server/contact_rpc.h"
 #include "server/watch_reactor.h"
@@ -62,7 +62,7 @@ grpc::Status WheelwearService::EvaluateWheelsetContact(
     grpc::ServerContext* context, const v1::EvaluateWheelsetContactRequest* request,
     v1::EvaluateWheelsetContactResponse* response) {
   if (grpc::Status a = Authorize(*context); !a.ok()) return a;
-  if (auto e = jobspec::EvaluateWheelsetContact(*request, jobs_->Profiles(), response)) {
+  if (auto e = api::EvaluateWheelsetContact(*request, jobs_->Profiles(), response)) {
     return {grpc::StatusCode::INVALID_ARGUMENT, *e};
   }
   return grpc::Status::OK;

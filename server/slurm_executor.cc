@@ -2,7 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "server/auth.h"
 #include "server/request_checks.h"
 #include "sim/profile/builtin.h"
@@ -99,7 +99,7 @@ grpc::Status SlurmExecutor::StartWork(const std::string& token, const v1::StartW
       return;
     }
     // Stored profiles travel inline: the worker has no database.
-    for (const jobspec::MutableSpecProfile& p : jobspec::SpecProfiles(job.mutable_spec())) {
+    for (const api::MutableSpecProfile& p : api::SpecProfiles(job.mutable_spec())) {
       v1::ProfileRef* ref = p.ref;
       if (ref->ref_case() != v1::ProfileRef::kName || profile::BuiltinProfile(ref->name())) {
         continue;

@@ -9,7 +9,7 @@
 #include <google/protobuf/util/json_util.h>
 #include <nlohmann/json.hpp>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "server/request_checks.h"
 
 namespace wheelwear::server {
@@ -144,7 +144,7 @@ grpc::Status ExpandSweep(const v1::SubmitSweepRequest& request, size_t limit,
       what += (what.empty() ? "" : ", ") + path + "=" + LabelText(v);
     }
     const std::string field = "combination " + std::to_string(n) + " (" + what + "): ";
-    if (auto error = jobspec::ParseCaseJson(spec_json.dump(), job.mutable_spec())) {
+    if (auto error = api::ParseCaseJson(spec_json.dump(), job.mutable_spec())) {
       return {grpc::StatusCode::INVALID_ARGUMENT, field + *error};
     }
     if (grpc::Status s = check(job.spec(), field + "spec."); !s.ok()) return s;

@@ -6,7 +6,7 @@
 #include <grpcpp/grpcpp.h>
 #include <spdlog/spdlog.h>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "server/auth.h"
 #include "server/job_runner.h"
 #include "wheelwear/v1/service.grpc.pb.h"
@@ -131,7 +131,7 @@ int RunWorker(const WorkerOptions& options) {
     return 0;
   }
   simulation::Case c;
-  if (auto error = jobspec::ToCase(start.job().spec(), jobspec::BuiltinProfiles(), &c)) {
+  if (auto error = api::ToCase(start.job().spec(), api::BuiltinProfiles(), &c)) {
     v1::JobEvent e;
     e.mutable_state()->set_state(v1::JOB_STATE_FAILED);
     e.mutable_state()->set_reason("spec." + *error);

@@ -1,5 +1,5 @@
-# The direction of dependencies, folder by folder: base <- sim <- jobspec <- storage, server,
-# client, and proto (the API) <- jobspec, storage, server, client; sim/ includes no service
+# The direction of dependencies, folder by folder: base <- sim <- api <- storage, server,
+# client, and proto (the API) <- api, storage, server, client; sim/ includes no service
 # layer, storage/ no gRPC, server/ and client/ not each other.
 set(bad "")
 set(include "^[ \t]*#[ \t]*include[ \t]*[<\"]")
@@ -17,13 +17,13 @@ function(forbid folder forbidden)
 endfunction()
 
 # base/ is below everything.
-forbid(base "sim/|jobspec/|storage/|server/|client/")
+forbid(base "sim/|api/|storage/|server/|client/")
 # The API's own code (the enums' names beside the generated messages) knows only the messages.
-forbid(proto "base/|sim/|jobspec/|storage/|server/|client/")
+forbid(proto "base/|sim/|api/|storage/|server/|client/")
 # The physics knows nothing of the API, storage or the service.
-forbid(sim "grpc|grpcpp|google/protobuf|sqlite3|wheelwear/v1|jobspec/|storage/|server/|client/")
-# jobspec/ (the API's conversions to the physics) knows neither the service nor the CLI.
-forbid(jobspec "storage/|server/|client/")
+forbid(sim "grpc|grpcpp|google/protobuf|sqlite3|wheelwear/v1|api/|storage/|server/|client/")
+# api/ (the API's conversions to the physics) knows neither the service nor the CLI.
+forbid(api "storage/|server/|client/")
 forbid(storage "grpc|grpcpp|server/|client/")
 # The daemon and the CLI are siblings; the CLI reaches storage only through the daemon.
 forbid(server "client/")

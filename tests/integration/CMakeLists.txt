@@ -26,7 +26,7 @@ target_compile_definitions(cli_run_test PRIVATE WHEELWEAR_BINARY="$<TARGET_FILE:
 add_dependencies(cli_run_test wheelwear)
 
 wheelwear_add_test(jobs_test SOURCES jobs_test.cc
-  LIBS wheelwear_test_process wheelwear_proto wheelwear_jobspec SQLite::SQLite3
+  LIBS wheelwear_test_process wheelwear_proto wheelwear_api SQLite::SQLite3
     nlohmann_json::nlohmann_json
   LABELS integration)
 target_compile_definitions(jobs_test PRIVATE

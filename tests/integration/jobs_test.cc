@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <sqlite3.h>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "sim/profile/builtin.h"
 #include "tests/integration/process.h"
 #include "wheelwear/v1/service.grpc.pb.h"
@@ -30,7 +30,7 @@ const std::string kQuickstart = std::string(WHEELWEAR_SOURCE_DIR) + "/examples/q
 
 v1::JobSpec QuickstartSpec() {
   v1::JobSpec spec;
-  EXPECT_FALSE(jobspec::ParseCaseJson(Slurp(kQuickstart), &spec).has_value());
+  EXPECT_FALSE(api::ParseCaseJson(Slurp(kQuickstart), &spec).has_value());
   return spec;
 }
 
@@ -39,10 +39,10 @@ v1::JobSpec QuickstartSpec() {
 // the AAR's condemning ones (aar-1in20 and heumann are AAR profiles), and USFD driving.
 void ExpectTheFreightLine(const std::string& dir, const char* name, bool life) {
   v1::JobSpec spec;
-  ASSERT_FALSE(jobspec::ParseCaseJson(Slurp(dir + "/" + name), &spec).has_value()) << name;
-  ASSERT_EQ(jobspec::InlineCaseFiles(dir, &spec), std::nullopt) << name;
+  ASSERT_FALSE(api::ParseCaseJson(Slurp(dir + "/" + name), &spec).has_value()) << name;
+  ASSERT_EQ(api::InlineCaseFiles(dir, &spec), std::nullopt) << name;
   simulation::Case c;
-  ASSERT_EQ(jobspec::ToCase(spec, jobspec::BuiltinProfiles(), &c), std::nullopt) << name;
+  ASSERT_EQ(api::ToCase(spec, api::BuiltinProfiles(), &c), std::nullopt) << name;
   ASSERT_EQ(c.route.segments.size(), 9u);
   double length = 0;
   int curves = 0;
@@ -872,7 +872,7 @@ TEST_F(JobsTest, ALifeJobGoesOnFromItsCheckpointToTheResultOfAnUninterruptedRun)
   spec_json["life"]["wear_step_m"] = 5e-6;
   spec_json["life"]["limits"] = {{"hollow_max_m", 1e-3}};  // not reached: the target ends it
   v1::JobSpec spec;
-  ASSERT_FALSE(jobspec::ParseCaseJson(spec_json.dump(), &spec).has_value());
+  ASSERT_FALSE(api::ParseCaseJson(spec_json.dump(), &spec).has_value());
   const std::string job = Submit(spec).job_id();
   StopAfterProgress(job, 3, SIGKILL);
   Start(args);

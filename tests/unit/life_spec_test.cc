@@ -12,9 +12,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 
-namespace wheelwear::jobspec {
+namespace wheelwear::api {
 namespace {
 
 using ::testing::HasSubstr;
@@ -169,4 +169,4 @@ TEST(LifeSpec, AnOperatingCasesErrorNamesItsPlace) {
 }
 
 }  // namespace
-}  // namespace wheelwear::jobspec
+}  // namespace wheelwear::api

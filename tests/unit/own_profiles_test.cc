@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "sim/profile/builtin.h"
 #include "sim/simulation/simulation.h"
 #include "tests/support/history.h"
@@ -191,17 +191,17 @@ TEST(OwnProfiles, AWornWheelAndRailOnOneSideMirrorToTheOther) {
 TEST(OwnProfiles, TheSpecsFieldsReachTheirWheelsAndRails) {
   namespace v1 = wheelwear::v1;
   v1::JobSpec spec;
-  ASSERT_EQ(jobspec::ParseCaseJson(R"({"wheel_profile": {"name": "aar-1in20"},
+  ASSERT_EQ(api::ParseCaseJson(R"({"wheel_profile": {"name": "aar-1in20"},
       "rail_profile": {"name": "rail-132re"}, "speed_m_per_s": 20, "simulated_time_s": 0.5,
       "wheel_profiles": {"rr": {"name": "heumann"}}, "right_rail_profile": {"name": "uic60"}})",
-                                   &spec),
+                               &spec),
             std::nullopt);
   std::vector<std::string> fields;
-  for (const auto& p : jobspec::SpecProfiles(spec)) fields.push_back(p.field);
+  for (const auto& p : api::SpecProfiles(spec)) fields.push_back(p.field);
   EXPECT_EQ(fields, (std::vector<std::string>{"wheel_profile", "rail_profile", "wheel_profiles.rr",
                                               "right_rail_profile"}));
   Case c;
-  ASSERT_EQ(jobspec::ToCase(spec, jobspec::BuiltinProfiles(), &c), std::nullopt);
+  ASSERT_EQ(api::ToCase(spec, api::BuiltinProfiles(), &c), std::nullopt);
   EXPECT_EQ(NewWheel(c, vehicle::kLeftFront).name, "aar-1in20");
   EXPECT_EQ(NewWheel(c, vehicle::kRightFront).name, "aar-1in20");
   EXPECT_EQ(NewWheel(c, vehicle::kLeftRear).name, "aar-1in20");
@@ -225,20 +225,20 @@ TEST(OwnProfiles, TheSpecsFieldsReachTheirWheelsAndRails) {
             "wheel_profiles.lf.inline: "}}) {
     v1::JobSpec bad = spec;
     v1::JobSpec more;
-    ASSERT_EQ(jobspec::ParseCaseJson(json, &more), std::nullopt) << json;
+    ASSERT_EQ(api::ParseCaseJson(json, &more), std::nullopt) << json;
     bad.MergeFrom(more);
     Case k;
-    const auto e = jobspec::ToCase(bad, jobspec::BuiltinProfiles(), &k);
+    const auto e = api::ToCase(bad, api::BuiltinProfiles(), &k);
     ASSERT_TRUE(e.has_value()) << json;
     EXPECT_EQ(e->rfind(error, 0), 0u) << *e;
   }
 
   // Every wheel given its own profile, the case's own: the same run to the bit, wear included.
   v1::JobSpec plain;
-  ASSERT_EQ(jobspec::ParseCaseJson(R"({"wheel_profile": {"name": "aar-1in20"},
+  ASSERT_EQ(api::ParseCaseJson(R"({"wheel_profile": {"name": "aar-1in20"},
       "rail_profile": {"name": "rail-132re"}, "speed_m_per_s": 20, "simulated_time_s": 0.5,
       "track": {"fra_class": 4}, "wear": {"scale_factor": 0.03}})",
-                                   &plain),
+                               &plain),
             std::nullopt);
   v1::JobSpec same = plain;
   for (v1::ProfileRef* r :
@@ -248,8 +248,8 @@ TEST(OwnProfiles, TheSpecsFieldsReachTheirWheelsAndRails) {
   }
   same.mutable_right_rail_profile()->set_name("rail-132re");
   Case a, b;
-  ASSERT_EQ(jobspec::ToCase(plain, jobspec::BuiltinProfiles(), &a), std::nullopt);
-  ASSERT_EQ(jobspec::ToCase(same, jobspec::BuiltinProfiles(), &b), std::nullopt);
+  ASSERT_EQ(api::ToCase(plain, api::BuiltinProfiles(), &a), std::nullopt);
+  ASSERT_EQ(api::ToCase(same, api::BuiltinProfiles(), &b), std::nullopt);
   const CaseResult ra = RunCase(a), rb = RunCase(b);
   ASSERT_EQ(ra.history.values.size(), rb.history.values.size());
   EXPECT_EQ(ra.history.values, rb.history.values);

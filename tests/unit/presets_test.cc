@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 
 namespace wheelwear::simulation {
 namespace {
@@ -22,7 +22,7 @@ wheelwear::v1::JobSpec Preset(const std::string& name) {
   std::stringstream text;
   text << in.rdbuf();
   wheelwear::v1::JobSpec spec;
-  EXPECT_EQ(jobspec::ParseCaseJson(text.str(), &spec), std::nullopt) << name;
+  EXPECT_EQ(api::ParseCaseJson(text.str(), &spec), std::nullopt) << name;
   return spec;
 }
 
@@ -32,7 +32,7 @@ double FrontFlangeFraction(wheelwear::v1::JobSpec spec, double amplitude_multipl
   spec.mutable_track()->set_amplitude_multiplier(amplitude_multiplier);
   spec.set_dynamics_only(true);
   Case c;
-  EXPECT_EQ(jobspec::ToCase(spec, jobspec::BuiltinProfiles(), &c), std::nullopt);
+  EXPECT_EQ(api::ToCase(spec, api::BuiltinProfiles(), &c), std::nullopt);
   const CaseResult r = RunCase(c);
   EXPECT_TRUE(r.completed()) << r.reason;
   return r.summary.flange_contact_time_fraction_front;
@@ -50,7 +50,7 @@ TEST(Presets, EveryPresetReadsTheAlignmentAsTheThesisRuns) {
         << entry.path();
     EXPECT_EQ(spec.contact_patches_per_wheel(), 1u) << entry.path();
     Case c;
-    ASSERT_EQ(jobspec::ToCase(spec, jobspec::BuiltinProfiles(), &c), std::nullopt) << entry.path();
+    ASSERT_EQ(api::ToCase(spec, api::BuiltinProfiles(), &c), std::nullopt) << entry.path();
     EXPECT_EQ(c.vehicle.fastsim_correction, contact::FastsimCorrection::kNone) << entry.path();
     // The thesis' forces grid, unless the preset names its own (the 80 mph hunting case's 30).
     const auto thesis_or = [](unsigned given) { return given != 0 ? static_cast<int>(given) : 10; };
@@ -70,7 +70,7 @@ TEST(Presets, TheForcesGridFollowsTheCreepModel) {
     spec.set_creep_force_model(wheelwear::v1::CREEP_FORCE_MODEL_UNSPECIFIED);
     change(&spec);
     Case c;
-    EXPECT_EQ(jobspec::ToCase(spec, jobspec::BuiltinProfiles(), &c), std::nullopt);
+    EXPECT_EQ(api::ToCase(spec, api::BuiltinProfiles(), &c), std::nullopt);
     return std::pair{c.vehicle.fastsim_nx, c.vehicle.fastsim_ny};
   };
   EXPECT_EQ(grid([](wheelwear::v1::JobSpec*) {}), std::pair(6, 6));

@@ -9,7 +9,7 @@
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "server/local_executor.h"
 #include "server/request_checks.h"
 #include "server/sweep_expansion.h"
@@ -138,7 +138,7 @@ class FakeHost final : public JobHost {
   bool stopping() override { return false; }
   std::optional<LocalRun> BeginLocalRun(const std::string& id) override {
     LocalRun run;
-    if (auto e = jobspec::ToCase(ShortSpec(1.0), jobspec::BuiltinProfiles(), &run.c)) {
+    if (auto e = api::ToCase(ShortSpec(1.0), api::BuiltinProfiles(), &run.c)) {
       ADD_FAILURE() << *e;
       return std::nullopt;
     }

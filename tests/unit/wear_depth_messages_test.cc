@@ -4,9 +4,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 
-namespace wheelwear::jobspec {
+namespace wheelwear::api {
 namespace {
 
 using ::testing::HasSubstr;
@@ -76,4 +76,4 @@ TEST(WearDepthMessages, AMessageOutOfOrderOrShortOfALawIsRefusedNamingTheField) 
 }
 
 }  // namespace
-}  // namespace wheelwear::jobspec
+}  // namespace wheelwear::api

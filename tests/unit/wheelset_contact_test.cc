@@ -1,11 +1,11 @@
-// Both wheels of a wheelset at a prescribed position (jobspec/wheelset_contact.h; issue 17,
+// Both wheels of a wheelset at a prescribed position (api/wheelset_contact.h; issue 17,
 // part 4). References: each wheel's vertical force projected here by hand from the patches'
 // normal and lateral forces at their plane angles (the figure of a wheel on an inclined plane),
 // mirror symmetry, the rigid-slip creepages' closed forms on the tread, full slip giving mu N,
 // and an equivalent placement of the wheels (a flange back moved by 1 mm on each wheel is a
 // back-to-back 2 mm shorter); and CONTACT's full half-space solution of the Manchester
 // benchmark on the same profiles.
-#include "jobspec/wheelset_contact.h"
+#include "api/wheelset_contact.h"
 
 #include <cmath>
 #include <string>
@@ -16,7 +16,7 @@
 #include "sim/profile/formats.h"
 #include "tests/support/test_data.h"
 
-namespace wheelwear::jobspec {
+namespace wheelwear::api {
 namespace {
 
 namespace v1 = wheelwear::v1;
@@ -350,4 +350,4 @@ TEST(WheelsetContact, ReproducesContactsManchesterBenchmarkA22) {
 }
 
 }  // namespace
-}  // namespace wheelwear::jobspec
+}  // namespace wheelwear::api

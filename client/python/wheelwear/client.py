@@ -74,7 +74,7 @@ def _load_json_file(path: pathlib.Path) -> Dict[str, Any]:
 
 
 def _profile_refs(spec: job_pb2.JobSpec):
-    """Every profile reference the spec sets, with its field path (jobspec::SpecProfiles)."""
+    """Every profile reference the spec sets, with its field path (api::SpecProfiles)."""
     refs = [("wheel_profile", spec.wheel_profile), ("rail_profile", spec.rail_profile)]
     for wheel in ("lf", "rf", "lr", "rr"):
         if spec.wheel_profiles.HasField(wheel):

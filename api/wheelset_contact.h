@@ -7,14 +7,14 @@
 #include <optional>
 #include <string>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "wheelwear/v1/contact.pb.h"
 
-namespace wheelwear::jobspec {
+namespace wheelwear::api {
 
 // Validates and evaluates; empty on success, else "field: reason (got value)".
 std::optional<std::string> EvaluateWheelsetContact(
     const wheelwear::v1::EvaluateWheelsetContactRequest& request, const ProfileLookup& lookup,
     wheelwear::v1::EvaluateWheelsetContactResponse* response);
 
-}  // namespace wheelwear::jobspec
+}  // namespace wheelwear::api

@@ -14,7 +14,7 @@
 #include "sim/simulation/simulation.h"
 #include "wheelwear/v1/job.pb.h"
 
-namespace wheelwear::jobspec {
+namespace wheelwear::api {
 
 // Finds a profile by name (built-ins for local runs; the daemon adds its stored profiles).
 using ProfileLookup =
@@ -108,4 +108,4 @@ simulation::LifeResult LifeFromProto(const wheelwear::v1::LifeResult& r);
 wheelwear::v1::LifeStep ToLifeStep(const simulation::LifeStep& step);
 simulation::LifeStep LifeStepFromProto(const wheelwear::v1::LifeStep& step);
 
-}  // namespace wheelwear::jobspec
+}  // namespace wheelwear::api

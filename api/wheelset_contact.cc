@@ -1,4 +1,4 @@
-#include "jobspec/wheelset_contact.h"
+#include "api/wheelset_contact.h"
 
 #include <algorithm>
 #include <array>
@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 #include "sim/contact/fastsim.h"
 #include "sim/contact/kik_piotrowski.h"
 #include "sim/core/constants.h"
@@ -19,7 +19,7 @@
 #include "sim/geometry/wheelset_geometry.h"
 #include "sim/vehicle/wheel_rail_forces.h"
 
-namespace wheelwear::jobspec {
+namespace wheelwear::api {
 namespace {
 
 namespace v1 = wheelwear::v1;
@@ -417,4 +417,4 @@ std::optional<std::string> EvaluateWheelsetContact(const v1::EvaluateWheelsetCon
   return std::nullopt;
 }
 
-}  // namespace wheelwear::jobspec
+}  // namespace wheelwear::api

@@ -1,4 +1,4 @@
-#include "jobspec/jobspec.h"
+#include "api/jobspec.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,7 @@
 #include "sim/core/field_error.h"
 #include "sim/profile/builtin.h"
 
-namespace wheelwear::jobspec {
+namespace wheelwear::api {
 namespace {
 
 // The forces' FASTSIM grid (cells a side) by default where the exact correction applies.
@@ -839,4 +839,4 @@ simulation::LifeResult LifeFromProto(const wheelwear::v1::LifeResult& r) {
   return out;
 }
 
-}  // namespace wheelwear::jobspec
+}  // namespace wheelwear::api
