@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -293,11 +294,10 @@ PreparedGeometry Prepare(const std::array<profile::Profile, 4>& p,
       .prepared;
 }
 
-}  // namespace
-
-std::optional<std::string> EvaluateWheelsetContact(const v1::EvaluateWheelsetContactRequest& r,
-                                                   const ProfileLookup& lookup,
-                                                   v1::EvaluateWheelsetContactResponse* response) {
+// Validates and evaluates; empty on success, else "field: reason (got value)".
+std::optional<std::string> Evaluate(const v1::EvaluateWheelsetContactRequest& r,
+                                    const ProfileLookup& lookup,
+                                    v1::EvaluateWheelsetContactResponse* response) {
   geometry::TrackSetup track;
   if (auto e = ToTrackSetup(r.track(), &track)) {
     return "track." + e->substr(e->find('.') + 1);  // the request's field is `track`
@@ -415,6 +415,14 @@ std::optional<std::string> EvaluateWheelsetContact(const v1::EvaluateWheelsetCon
   Output(l, r.shift_m(), response->mutable_left());
   Output(rt, r.shift_m(), response->mutable_right());
   return std::nullopt;
+}
+
+}  // namespace
+
+Status EvaluateWheelsetContact(const v1::EvaluateWheelsetContactRequest& request,
+                               const ProfileLookup& lookup,
+                               v1::EvaluateWheelsetContactResponse* response) {
+  return Status::FromFieldError(Evaluate(request, lookup, response));
 }
 
 }  // namespace wheelwear::api

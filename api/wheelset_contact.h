@@ -4,17 +4,15 @@
 // position").
 #pragma once
 
-#include <optional>
-#include <string>
-
 #include "api/jobspec.h"
+#include "base/status.h"
 #include "wheelwear/v1/contact.pb.h"
 
 namespace wheelwear::api {
 
-// Validates and evaluates; empty on success, else "field: reason (got value)".
-std::optional<std::string> EvaluateWheelsetContact(
-    const wheelwear::v1::EvaluateWheelsetContactRequest& request, const ProfileLookup& lookup,
-    wheelwear::v1::EvaluateWheelsetContactResponse* response);
+// Validates and evaluates; INVALID_ARGUMENT "field: reason (got value)" for bad input.
+Status EvaluateWheelsetContact(const wheelwear::v1::EvaluateWheelsetContactRequest& request,
+                               const ProfileLookup& lookup,
+                               wheelwear::v1::EvaluateWheelsetContactResponse* response);
 
 }  // namespace wheelwear::api

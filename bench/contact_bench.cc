@@ -151,7 +151,7 @@ void BM_WheelsetContact(benchmark::State& state) {
   const api::ProfileLookup lookup = api::BuiltinProfiles();
   for (auto _ : state) {
     wheelwear::v1::EvaluateWheelsetContactResponse out;
-    benchmark::DoNotOptimize(api::EvaluateWheelsetContact(r, lookup, &out));
+    benchmark::DoNotOptimize(api::EvaluateWheelsetContact(r, lookup, &out).ok());
   }
 }
 BENCHMARK(BM_WheelsetContact)

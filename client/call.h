@@ -12,6 +12,7 @@
 #include <grpcpp/grpcpp.h>
 
 #include "client/cli.h"
+#include "client/connection.h"
 #include "wheelwear/v1/names.h"
 #include "wheelwear/v1/service.grpc.pb.h"
 
@@ -56,6 +57,19 @@ CommandError CallError(const std::string& address, const grpc::Status& status);
 const char* StatusCodeName(grpc::StatusCode code);
 
 Call Connect(const GlobalOptions& global);
+
+// `request` answered by the daemon's `method` when one is named (--server or $WHEELWEAR_SERVER),
+// else by `local` (the same api/ function the daemon calls) in process: one answer either way.
+template <class Request, class Response, class Local>
+Response CallOrLocal(const GlobalOptions& global, UnaryMethod<Request, Response> method,
+                     const Request& request, const Local& local) {
+  if (DaemonNamed(global.server)) {
+    return Connect(global).Unary(method, request);
+  }
+  Response response;
+  ThrowUnlessOk(local(request, &response));
+  return response;
+}
 
 // --label key=value options into a label map (CommandError on a malformed one).
 void AddLabels(const std::vector<std::string>& labels,

@@ -9,6 +9,21 @@
 
 namespace wheelwear::client {
 
+void ThrowUnlessOk(const wheelwear::Status& status) {
+  using Code = wheelwear::Status::Code;
+  switch (status.code()) {
+    case Code::kOk:
+      return;
+    case Code::kInvalidArgument:
+    case Code::kFailedPrecondition:
+    case Code::kNotFound:
+    case Code::kAlreadyExists:
+      throw CommandError{kExitUsage, status.message()};
+    default:
+      throw CommandError{kExitInternal, status.message()};
+  }
+}
+
 std::string ReadFileOrThrow(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CommandError{kExitUsage, "cannot read " + path};

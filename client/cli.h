@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "api/jobspec.h"
+#include "base/status.h"
 #include "sim/profile/profile.h"
 
 namespace wheelwear::client {
@@ -39,6 +40,11 @@ struct CommandError {
   int exit_code;
   std::string message;
 };
+
+// The one mapping of an in-process call's status (api/) to the CLI's exit codes: the user's
+// input (invalid, not answerable, not found, already there) exits 2 with the status' message,
+// anything else 70. Returns if `status` is OK, else throws CommandError.
+void ThrowUnlessOk(const wheelwear::Status& status);
 
 // The whole file, or CommandError{kExitUsage, "cannot read PATH"}.
 std::string ReadFileOrThrow(const std::string& path);
@@ -75,7 +81,7 @@ void AddWheelsetOptions(CLI::App* command, WheelsetOptions* o);
 std::string ProgressBar(double fraction, int width = 30);
 
 void RegisterServerCommands(CLI::App& app, const GlobalOptions& global);
-void RegisterContactCommand(CLI::App& app);
+void RegisterContactCommand(CLI::App& app, const GlobalOptions& global);
 void RegisterWheelsetContactCommand(CLI::App& app, const GlobalOptions& global);
 void RegisterGeometryCommands(CLI::App& app);
 void RegisterRunCommand(CLI::App& app);

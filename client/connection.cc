@@ -28,6 +28,11 @@ constexpr int kErrorResponseMessage = 2;        // ErrorResponse.error_message
 
 }  // namespace
 
+bool DaemonNamed(const std::optional<std::string>& flag) {
+  const char* env = std::getenv("WHEELWEAR_SERVER");
+  return flag.has_value() || (env != nullptr && *env != '\0');
+}
+
 std::string ResolveServerAddress(const std::optional<std::string>& flag) {
   if (flag && !flag->empty()) return *flag;
   if (const char* env = std::getenv("WHEELWEAR_SERVER"); env != nullptr && *env != '\0') return env;

@@ -17,6 +17,9 @@ namespace wheelwear::client {
 // `flag` if set, else $WHEELWEAR_SERVER, else 127.0.0.1 and the daemon's default port.
 std::string ResolveServerAddress(const std::optional<std::string>& flag);
 
+// Whether --server (`flag`, even empty) or $WHEELWEAR_SERVER is given.
+bool DaemonNamed(const std::optional<std::string>& flag);
+
 // A channel to `address` with the security of `global`: TLS when a CA is given (and a client
 // certificate when one is), a bearer token on every call when a token file is given. A file that
 // cannot be read is a CommandError (exit 2) naming the option.

@@ -7,26 +7,21 @@
 #include <nlohmann/json.hpp>
 
 #include "client/svg_plot.h"
-#include "sim/contact/evaluate.h"
+#include "wheelwear/v1/contact.pb.h"
 
 namespace wheelwear::client {
 
-// "fastsim-exact" (FASTSIM corrected to the exact theory) or "fastsim", as outputs name them.
-const char* CreepForceModelName(contact::FastsimCorrection correction);
-
 // Keys: fx_n, fy_n, mz_n_m, a_m, b_m, p0_pa, work_global_n, work_local_n, k_hat,
 // slip_area_fraction, creep_force_model, strips [{y_m, work_n}] (work per unit distance rolled,
-// scaled by K-hat as in (4.18) so that the strips add up to work_global_n), and the Kalker
-// coefficients used.
-nlohmann::json ContactToJson(const contact::ContactCase& c,
-                             const contact::ContactEvaluation& evaluation,
-                             const contact::FastsimField& field);
+// scaled by K-hat as in (4.18) so that the strips add up to work_global_n), the Kalker
+// coefficients and the grid used, and with the exact theory beside it, `exact`.
+nlohmann::json ContactToJson(const wheelwear::v1::EvaluateContactResponse& r);
 
-std::string ContactToTable(const contact::ContactCase& c,
-                           const contact::ContactEvaluation& evaluation,
-                           const contact::FastsimField& field);
+std::string ContactToTable(const wheelwear::v1::EvaluateContactRequest& request,
+                           const wheelwear::v1::EvaluateContactResponse& r);
 
-Figure ContactMapFigure(const contact::ContactCase& c, const contact::ContactEvaluation& evaluation,
-                        const contact::FastsimField& field);
+// Needs the response's cells (the request's with_cells).
+Figure ContactMapFigure(const wheelwear::v1::EvaluateContactRequest& request,
+                        const wheelwear::v1::EvaluateContactResponse& r);
 
 }  // namespace wheelwear::client

@@ -36,7 +36,7 @@ int Main(int argc, char** argv) {
       "3 the server: unreachable, too slow, refused or failed. See docs/cli.md.\n"
       "Example:\n  wheelwear health");
   RegisterServerCommands(app, global);
-  RegisterContactCommand(app);
+  RegisterContactCommand(app, global);
   RegisterWheelsetContactCommand(app, global);
   RegisterGeometryCommands(app);
   RegisterRunCommand(app);

@@ -2,7 +2,7 @@
 
 #include <tuple>
 
-#include "client/contact_output.h"
+#include "api/contact.h"
 #include "sim/vehicle/half_car.h"
 
 namespace wheelwear::client {
@@ -78,7 +78,7 @@ nlohmann::json SummaryJson(const wheelwear::v1::Result& r, const simulation::Cas
         {"geometry_refresh_interval_s", c.geometry_refresh_interval_s},
         {"contact_patches_per_wheel", c.vehicle.max_patches_per_wheel},
         {"contact_model", c.vehicle.non_hertz ? "kik-piotrowski" : "hertz"},
-        {"creep_force_model", CreepForceModelName(c.vehicle.fastsim_correction)}}},
+        {"creep_force_model", api::CreepForceModelName(spec.creep_force_model())}}},
       {"dynamics",
        {{"max_abs_lateral_m",
          {{"front", r.max_abs_lateral_front_m()}, {"rear", r.max_abs_lateral_rear_m()}}},

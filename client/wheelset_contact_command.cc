@@ -2,7 +2,6 @@
 // answered by the daemon's EvaluateWheelsetContact when one is named (--server or
 // $WHEELWEAR_SERVER) and by the same function in process otherwise.
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -105,13 +104,11 @@ void PrintText(const v1::EvaluateWheelsetContactResponse& r) {
 
 void RunWheelsetContact(const WheelsetContactOptions& o, const GlobalOptions& global) {
   const v1::EvaluateWheelsetContactRequest request = Request(o);
-  v1::EvaluateWheelsetContactResponse response;
-  const char* env = std::getenv("WHEELWEAR_SERVER");
-  if (global.server || (env != nullptr && *env != '\0')) {
-    response = Connect(global).Unary(&v1::Wheelwear::Stub::EvaluateWheelsetContact, request);
-  } else if (auto e = api::EvaluateWheelsetContact(request, api::BuiltinProfiles(), &response)) {
-    throw CommandError{kExitUsage, *e};
-  }
+  const auto response = CallOrLocal(
+      global, &v1::Wheelwear::Stub::EvaluateWheelsetContact, request,
+      [](const v1::EvaluateWheelsetContactRequest& r, v1::EvaluateWheelsetContactResponse* out) {
+        return api::EvaluateWheelsetContact(r, api::BuiltinProfiles(), out);
+      });
   if (o.format == "json") {
     google::protobuf::util::JsonPrintOptions options;
     options.preserve_proto_field_names = true;

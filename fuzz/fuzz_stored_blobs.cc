@@ -13,11 +13,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   storage::ProfilePoints base{{0.0, 1.0, 2.0}, {0.0, -1.0, 0.5}};
   storage::ProfilePoints out;
   for (auto e : {storage::SnapshotEncoding::kKey, storage::SnapshotEncoding::kDelta}) {
-    const storage::Status s = storage::DecodePoints(e, blob, &base, "fuzz", &out);
+    const wheelwear::Status s = storage::DecodePoints(e, blob, &base, "fuzz", &out);
     if (!s.ok()) fuzz::ExpectMessage(s.message(), "DecodePoints");
   }
   v1::JobEvent event;
-  const storage::Status s =
+  const wheelwear::Status s =
       storage::DecodeEvent(storage::EventEncoding::kHistory, blob, "fuzz", &event);
   if (!s.ok()) fuzz::ExpectMessage(s.message(), "DecodeEvent");
   return 0;

@@ -13,8 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   v1::EvaluateWheelsetContactRequest request;
   if (!request.ParseFromArray(data, static_cast<int>(size))) return 0;
   v1::EvaluateWheelsetContactResponse response;
-  if (auto error = api::EvaluateWheelsetContact(request, api::BuiltinProfiles(), &response)) {
-    fuzz::ExpectMessage(*error, "EvaluateWheelsetContact");
-  }
+  const Status s = api::EvaluateWheelsetContact(request, api::BuiltinProfiles(), &response);
+  if (!s.ok()) fuzz::ExpectMessage(s.message(), "EvaluateWheelsetContact");
   return 0;
 }

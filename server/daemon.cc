@@ -125,14 +125,15 @@ bool Daemon::OpenStorage(const DaemonConfig& config, std::string* error) {
     return false;
   }
   const auto db_path = config.data_dir / storage::Database::kFileName;
-  if (storage::Status s = storage::Database::Open(db_path, &database_); !s.ok()) {
+  if (wheelwear::Status s = storage::Database::Open(db_path, &database_); !s.ok()) {
     *error = s.message();
     return false;
   }
   spdlog::info("database {} at schema version {}", db_path.string(), database_->schema_version());
   if (config.max_database_bytes > 0) {
     std::uint64_t in_force = 0;
-    if (storage::Status s = database_->SetMaxBytes(config.max_database_bytes, &in_force); !s.ok()) {
+    if (wheelwear::Status s = database_->SetMaxBytes(config.max_database_bytes, &in_force);
+        !s.ok()) {
       *error = "--max-database-bytes: " + s.message();
       return false;
     }
@@ -140,7 +141,7 @@ bool Daemon::OpenStorage(const DaemonConfig& config, std::string* error) {
                  config.max_database_bytes);
   }
   // A second connection for the read-only calls: in WAL mode they do not wait for commits.
-  if (storage::Status s = storage::Database::Open(db_path, &reader_); !s.ok()) {
+  if (wheelwear::Status s = storage::Database::Open(db_path, &reader_); !s.ok()) {
     *error = s.message();
     return false;
   }

@@ -22,8 +22,8 @@ const char* ExecutorKindName(ExecutorKind kind) {
   return kind == ExecutorKind::kSlurm ? "slurm" : "local";
 }
 
-grpc::Status StorageToGrpc(const storage::Status& s) {
-  using C = storage::Status::Code;
+grpc::Status StorageToGrpc(const wheelwear::Status& s) {
+  using C = wheelwear::Status::Code;
   switch (s.code()) {
     case C::kOk:
       return grpc::Status::OK;

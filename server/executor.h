@@ -53,7 +53,7 @@ class LockedJobs {
                            const std::string& reason) = 0;
   // One event of a running job, stored with what it carries inside the caller's transaction;
   // then Publish(committed) once it has ended.
-  virtual storage::Status IngestLocked(const std::string& id, const v1::JobEvent& event) = 0;
+  virtual wheelwear::Status IngestLocked(const std::string& id, const v1::JobEvent& event) = 0;
   virtual void Publish(bool committed) = 0;
   virtual std::uint64_t LastSeq(const std::string& id) = 0;
   // The last run_index of a job's stored progress, snapshot and history events.
@@ -128,7 +128,7 @@ class Executor {
 };
 
 // A storage failure as the API answers it (a busy or full database: UNAVAILABLE, try again).
-grpc::Status StorageToGrpc(const storage::Status& status);
+grpc::Status StorageToGrpc(const wheelwear::Status& status);
 
 // The token check of the worker protocol: the same answer for an unknown job and a wrong token.
 grpc::Status AuthorizeWorker(storage::Database* db, const std::string& job_id,

@@ -12,19 +12,19 @@
 // (EventHub), the batches of the event writer, and a full disk.
 namespace wheelwear::server {
 
-storage::Status JobManager::Emit(const std::string& job_id, v1::JobEvent event) {
+wheelwear::Status JobManager::Emit(const std::string& job_id, v1::JobEvent event) {
   event.set_seq(++last_seq_[job_id]);
   *event.mutable_time() = google::protobuf::util::TimeUtil::MillisecondsToTimestamp(NowMs());
-  if (storage::Status s = storage::EventLog(db_).Append(job_id, {event}); !s.ok()) {
+  if (wheelwear::Status s = storage::EventLog(db_).Append(job_id, {event}); !s.ok()) {
     storage::EventLog(db_).LastSeq(job_id, &last_seq_[job_id]);  // no gap for the next one
-    return storage::Status::Error(s.code(), "job " + job_id + ": " + s.message());
+    return wheelwear::Status::Error(s.code(), "job " + job_id + ": " + s.message());
   }
   if (db_->in_transaction()) {
     hub_.Stage(job_id, std::move(event));  // published at the commit
   } else {
     hub_.Add(job_id, std::move(event));
   }
-  return storage::Status::Ok();
+  return wheelwear::Status::Ok();
 }
 
 void JobManager::Publish(bool committed) {
@@ -91,30 +91,30 @@ void JobManager::Write(std::vector<storage::EventWriter::Item>* batch) {
     std::erase_if(*batch, [&](storage::EventWriter::Item& item) {
       return !item.checkpoint && !KeepOfFailed(item.job_id, &item.event);
     });
-    const storage::Status s = db_->Transaction(
+    const wheelwear::Status s = db_->Transaction(
         "writing " + std::to_string(batch->size()) + " events of running jobs", [&] {
           for (const auto& item : *batch) {
             if (!item.checkpoint) {
-              if (storage::Status e = IngestLocked(item.job_id, item.event); !e.ok()) return e;
+              if (wheelwear::Status e = IngestLocked(item.job_id, item.event); !e.ok()) return e;
               continue;
             }
             // Behind every event before it: a resumed run makes none of those again.
-            if (storage::Status c = storage::CheckpointStore(db_).Put(
+            if (wheelwear::Status c = storage::CheckpointStore(db_).Put(
                     item.job_id, last_seq_[item.job_id], item.checkpoint->simulated_time_s(),
                     item.checkpoint->SerializeAsString());
                 !c.ok()) {
               return c;
             }
           }
-          return storage::Status::Ok();
+          return wheelwear::Status::Ok();
         });
     Publish(s.ok());
     if (s.ok()) {
       if (storage_fault_) ClearStorageFault();
       return;
     }
-    const bool full = s.code() == storage::Status::Code::kFull;
-    if ((!full && s.code() != storage::Status::Code::kBusy) || (stopping_ && attempt >= 3)) {
+    const bool full = s.code() == wheelwear::Status::Code::kFull;
+    if ((!full && s.code() != wheelwear::Status::Code::kBusy) || (stopping_ && attempt >= 3)) {
       // Lost events of a job that has not ended are made again by its replay at the next start.
       spdlog::error("{}", s.message());
       batch->clear();  // none stored
@@ -176,9 +176,9 @@ void JobManager::FailForStorage(const std::vector<storage::EventWriter::Item>& b
   if (any) interrupts_.fetch_add(1);  // its run stops at its next report
 }
 
-storage::Status JobManager::Ingest(const std::string& id, const v1::JobEvent& e) {
+wheelwear::Status JobManager::Ingest(const std::string& id, const v1::JobEvent& e) {
   // The event and what it carries commit together: a crash leaves both or neither.
-  storage::Status s =
+  wheelwear::Status s =
       db_->Transaction("taking in an event of " + id, [&] { return IngestLocked(id, e); });
   Publish(s.ok());
   if (!s.ok()) spdlog::error("{}", s.message());
@@ -196,19 +196,19 @@ bool JobManager::KeepOfFailed(const std::string& id, v1::JobEvent* e) const {
   return true;
 }
 
-storage::Status JobManager::IngestLocked(const std::string& id, const v1::JobEvent& in) {
+wheelwear::Status JobManager::IngestLocked(const std::string& id, const v1::JobEvent& in) {
   v1::JobEvent failed_end;  // a worker's end of a failed job, as that failure
   const v1::JobEvent* event = &in;
   if (storage_failed_.count(id) != 0) {
     failed_end = in;
-    if (!KeepOfFailed(id, &failed_end)) return storage::Status::Ok();
+    if (!KeepOfFailed(id, &failed_end)) return wheelwear::Status::Ok();
     event = &failed_end;
   }
   const v1::JobEvent& e = *event;
   // Every store's answer is checked: an event is never committed without what it carries (a
   // full disk fails one statement and leaves the transaction open). A snapshot's points are
   // stored by the event log, once.
-  storage::Status s;
+  wheelwear::Status s;
   switch (e.event_case()) {
     case v1::JobEvent::kProgress:
       s = storage::JobStore(db_).SetProgress(id, e.progress().fraction());
@@ -235,7 +235,7 @@ storage::Status JobManager::IngestLocked(const std::string& id, const v1::JobEve
   if (!s.ok()) return s;
   if (s = Emit(id, e); !s.ok()) return s;
   CheckJobQuota(id);
-  return storage::Status::Ok();
+  return wheelwear::Status::Ok();
 }
 
 void JobManager::CheckJobQuota(const std::string& id) {

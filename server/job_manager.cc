@@ -159,8 +159,8 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* jo
   *j.mutable_labels() = request.labels();
   storage::JobStore jobs(db_);
   // The job and its first event commit together: a full disk refuses the job whole.
-  const storage::Status s = db_->Transaction("creating job " + j.job_id(), [&] {
-    storage::Status created = jobs.Create(j, NowMs(), job);
+  const wheelwear::Status s = db_->Transaction("creating job " + j.job_id(), [&] {
+    wheelwear::Status created = jobs.Create(j, NowMs(), job);
     if (!created.ok()) return created;
     last_seq_[j.job_id()] = 0;
     v1::JobEvent e;
@@ -168,7 +168,7 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* jo
     return Emit(j.job_id(), e);
   });
   Publish(s.ok());
-  if (s.code() == storage::Status::Code::kAlreadyExists) {
+  if (s.code() == wheelwear::Status::Code::kAlreadyExists) {
     // A retry of the same submission gets the job it made; another submission under the same
     // request id is refused rather than answered with a job that is not what it asked for.
     const std::map<std::string, std::string> asked(j.labels().begin(), j.labels().end());
@@ -187,7 +187,7 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* jo
     last_seq_.erase(j.job_id());
     return StorageToGrpc(s);
   }
-  if (storage::Status g = jobs.Get(j.job_id(), job); !g.ok()) return StorageToGrpc(g);
+  if (wheelwear::Status g = jobs.Get(j.job_id(), job); !g.ok()) return StorageToGrpc(g);
   queue_.push_back(j.job_id());
   spdlog::info("job {} QUEUED", j.job_id());
   work_cv_.notify_one();
@@ -210,7 +210,7 @@ grpc::Status JobManager::Cancel(const std::string& job_id, v1::Job* job) {
   {
     std::lock_guard lock(mu_);
     storage::JobStore jobs(db_);
-    if (storage::Status s = jobs.Get(job_id, job); !s.ok()) return StorageToGrpc(s);
+    if (wheelwear::Status s = jobs.Get(job_id, job); !s.ok()) return StorageToGrpc(s);
     if (IsTerminal(job->state())) return grpc::Status::OK;
     cancel_requested_.insert(job_id);
     ++interrupts_;
@@ -221,7 +221,7 @@ grpc::Status JobManager::Cancel(const std::string& job_id, v1::Job* job) {
       queue_.erase(std::remove(queue_.begin(), queue_.end(), job_id), queue_.end());
       ChangeState(job_id, v1::JOB_STATE_CANCELLED, "cancelled");
     }
-    if (storage::Status s = jobs.Get(job_id, job); !s.ok()) return StorageToGrpc(s);
+    if (wheelwear::Status s = jobs.Get(job_id, job); !s.ok()) return StorageToGrpc(s);
   }
   if (elsewhere) executor_->CancelElsewhere(job_id, handle);
   return grpc::Status::OK;
@@ -230,7 +230,7 @@ grpc::Status JobManager::Cancel(const std::string& job_id, v1::Job* job) {
 grpc::Status JobManager::Delete(const std::string& job_id) {
   std::lock_guard lock(mu_);
   v1::Job job;
-  if (storage::Status s = storage::JobStore(db_).Get(job_id, &job); !s.ok()) {
+  if (wheelwear::Status s = storage::JobStore(db_).Get(job_id, &job); !s.ok()) {
     return StorageToGrpc(s);
   }
   if (!IsTerminal(job.state())) {
@@ -274,8 +274,8 @@ grpc::Status JobManager::SubmitSweep(const v1::SubmitSweepRequest& request, v1::
                 " queued)"};
   }
   std::string existing;
-  const storage::Status created = db_->Transaction("creating sweep " + sweep_id, [&] {
-    storage::Status st =
+  const wheelwear::Status created = db_->Transaction("creating sweep " + sweep_id, [&] {
+    wheelwear::Status st =
         storage::SweepStore(db_).Create(sweep_id, request, jobs, NowMs(), &existing);
     if (!st.ok()) return st;
     for (const auto& j : jobs) {
@@ -287,7 +287,7 @@ grpc::Status JobManager::SubmitSweep(const v1::SubmitSweepRequest& request, v1::
     return st;
   });
   Publish(created.ok());
-  if (created.code() == storage::Status::Code::kAlreadyExists) {
+  if (created.code() == wheelwear::Status::Code::kAlreadyExists) {
     for (const auto& j : jobs) last_seq_.erase(j.job_id());
     return GetSweepLocked(existing, sweep);  // idempotent
   }
@@ -310,7 +310,7 @@ grpc::Status JobManager::GetSweepLocked(const std::string& sweep_id, v1::Sweep* 
   v1::SubmitSweepRequest request;
   std::int64_t created_ms = 0;
   std::vector<std::string> ids;
-  if (storage::Status s = storage::SweepStore(db_).Get(sweep_id, &request, &created_ms, &ids);
+  if (wheelwear::Status s = storage::SweepStore(db_).Get(sweep_id, &request, &created_ms, &ids);
       !s.ok()) {
     return StorageToGrpc(s);
   }
@@ -357,7 +357,7 @@ grpc::Status JobManager::Status(v1::ServerStatus* status) {
   status->set_workers(executor_->workers());
   status->set_queue_length(static_cast<std::uint32_t>(queue_.size()));
   std::map<std::string, std::uint32_t> counts;
-  if (storage::Status s = storage::JobStore(db_).CountByState(&counts); !s.ok()) {
+  if (wheelwear::Status s = storage::JobStore(db_).CountByState(&counts); !s.ok()) {
     return StorageToGrpc(s);
   }
   for (const auto& [state, n] : counts) (*status->mutable_jobs_by_state())[state] = n;

@@ -167,15 +167,15 @@ class JobManager final : private JobHost, private LockedJobs {
   // Writes a batch of local runs' events in one transaction (the writer's commit).
   void Write(std::vector<storage::EventWriter::Item>* batch);
   // Appends one event of a job (its seq assigned here) and wakes the watchers.
-  storage::Status Emit(const std::string& job_id, v1::JobEvent event);
+  wheelwear::Status Emit(const std::string& job_id, v1::JobEvent event);
   // After a transaction that emitted events: committed, they join the recent events; rolled
   // back, they are dropped and their jobs' sequence numbers read again from storage.
   void Publish(bool committed) override;
   // Takes in one event of a running job, storing what it carries (progress, snapshot, result,
   // state), then emits it. Called with mu_ held.
-  storage::Status Ingest(const std::string& job_id, const v1::JobEvent& event);
+  wheelwear::Status Ingest(const std::string& job_id, const v1::JobEvent& event);
   // The same, inside the caller's transaction.
-  storage::Status IngestLocked(const std::string& job_id, const v1::JobEvent& event) override;
+  wheelwear::Status IngestLocked(const std::string& job_id, const v1::JobEvent& event) override;
   // A full disk: noted (status, health, the log once per 30 s) and cleared at the next commit.
   // Called with mu_ held.
   void NoteStorageFull(const std::string& message);

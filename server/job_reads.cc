@@ -35,7 +35,7 @@ grpc::Status JobManager::List(const v1::ListJobsRequest& request, v1::ListJobsRe
               "page_token: not one a listing gave (no job " + f.after_job_id.substr(0, 64) + ")"};
     }
   }
-  if (storage::Status s = storage::JobStore(reading.db()).List(f, &jobs); !s.ok()) {
+  if (wheelwear::Status s = storage::JobStore(reading.db()).List(f, &jobs); !s.ok()) {
     return StorageToGrpc(s);
   }
   // A page ends at `size` jobs or at half a message, whichever comes first.
@@ -61,9 +61,10 @@ grpc::Status JobManager::Result(const std::string& job_id, v1::Result* result) {
   const Reading reading(this);
   storage::Database* const db = reading.db();
   v1::Job job;
-  if (storage::Status s = storage::JobStore(db).Get(job_id, &job); !s.ok()) return StorageToGrpc(s);
-  const storage::Status s = storage::ResultStore(db).Get(job_id, result);
-  if (s.code() == storage::Status::Code::kNotFound) {
+  if (wheelwear::Status s = storage::JobStore(db).Get(job_id, &job); !s.ok())
+    return StorageToGrpc(s);
+  const wheelwear::Status s = storage::ResultStore(db).Get(job_id, result);
+  if (s.code() == wheelwear::Status::Code::kNotFound) {
     return {grpc::StatusCode::FAILED_PRECONDITION,
             "job " + job_id + " has no result (it is " + v1::JobStateName(job.state()) + ")"};
   }
@@ -79,13 +80,13 @@ grpc::Status JobManager::History(const v1::GetWearHistoryRequest& request,
   const Reading reading(this);
   storage::Database* const db = reading.db();
   v1::Job job;
-  if (storage::Status s = storage::JobStore(db).Get(request.job_id(), &job); !s.ok()) {
+  if (wheelwear::Status s = storage::JobStore(db).Get(request.job_id(), &job); !s.ok()) {
     return StorageToGrpc(s);
   }
   std::vector<v1::ProfileSnapshot> snapshots;
-  if (storage::Status s = storage::SnapshotStore(db).History(request.job_id(), request.wheel(),
-                                                             request.min_distance_m(),
-                                                             request.max_distance_m(), &snapshots);
+  if (wheelwear::Status s = storage::SnapshotStore(db).History(
+          request.job_id(), request.wheel(), request.min_distance_m(), request.max_distance_m(),
+          &snapshots);
       !s.ok()) {
     return StorageToGrpc(s);
   }
@@ -101,8 +102,9 @@ grpc::Status JobManager::RunEventsOfType(const std::string& job_id, const std::s
   const Reading reading(this);
   storage::Database* const db = reading.db();
   v1::Job job;
-  if (storage::Status s = storage::JobStore(db).Get(job_id, &job); !s.ok()) return StorageToGrpc(s);
-  if (storage::Status s = storage::EventLog(db).ReadOfType(job_id, type, events); !s.ok()) {
+  if (wheelwear::Status s = storage::JobStore(db).Get(job_id, &job); !s.ok())
+    return StorageToGrpc(s);
+  if (wheelwear::Status s = storage::EventLog(db).ReadOfType(job_id, type, events); !s.ok()) {
     return StorageToGrpc(s);
   }
   if (events->empty()) {
@@ -158,12 +160,12 @@ grpc::Status JobManager::Events(const std::string& job_id, std::uint64_t after,
       {
         const Reading reading(this);
         // The job first: when it had ended then, every event of it is stored by now.
-        if (storage::Status s = storage::JobStore(reading.db()).Get(job_id, &job); !s.ok()) {
+        if (wheelwear::Status s = storage::JobStore(reading.db()).Get(job_id, &job); !s.ok()) {
           return StorageToGrpc(s);
         }
-        if (storage::Status s = storage::EventLog(reading.db())
-                                    .ReadAfter(job_id, after, kMaxEvents, &stored,
-                                               /*with_points=*/!light, kMaxStoredBytes);
+        if (wheelwear::Status s = storage::EventLog(reading.db())
+                                      .ReadAfter(job_id, after, kMaxEvents, &stored,
+                                                 /*with_points=*/!light, kMaxStoredBytes);
             !s.ok()) {
           return StorageToGrpc(s);
         }
@@ -237,7 +239,7 @@ grpc::Status JobManager::UploadProfile(const v1::UploadProfileRequest& request,
               "profile " + in.name() + " is used by job " + *job + ", which has not ended"};
     }
   }
-  if (storage::Status s = storage::ProfileStore(db_).Put(in, request.overwrite(), NowMs());
+  if (wheelwear::Status s = storage::ProfileStore(db_).Put(in, request.overwrite(), NowMs());
       !s.ok()) {
     return StorageToGrpc(s);
   }
@@ -260,7 +262,7 @@ grpc::Status JobManager::ListProfiles(const v1::ListProfilesRequest& request,
   std::vector<v1::Profile> found;
   const Reading reading(this);
   storage::Database* const db = reading.db();
-  if (storage::Status s =
+  if (wheelwear::Status s =
           storage::ProfileStore(db).List(request.kind(), size + 1, request.page_token(), &found);
       !s.ok()) {
     return StorageToGrpc(s);

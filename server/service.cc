@@ -4,9 +4,10 @@
 
 #include <google/protobuf/util/time_util.h>
 
+#include "api/contact.h"
 #include "api/wheelset_contact.h"
 #include "server/auth.h"
-#include "server/contact_rpc.h"
+#include "server/grpc_status.h"
 #include "server/watch_reactor.h"
 #include "wheelwear/version.h"
 
@@ -48,24 +49,21 @@ grpc::Status WheelwearService::ComputeContactGeometry(
     grpc::ServerContext* context, const v1::ComputeContactGeometryRequest* request,
     v1::ComputeContactGeometryResponse* response) {
   if (grpc::Status a = Authorize(*context); !a.ok()) return a;
-  return server::ComputeContactGeometry(*request, jobs_->Profiles(), response);
+  return ToGrpcStatus(api::ComputeContactGeometry(*request, jobs_->Profiles(), response));
 }
 
 grpc::Status WheelwearService::EvaluateContact(grpc::ServerContext* context,
                                                const wheelwear::v1::EvaluateContactRequest* request,
                                                wheelwear::v1::EvaluateContactResponse* response) {
   if (grpc::Status a = Authorize(*context); !a.ok()) return a;
-  return server::EvaluateContact(*request, response);
+  return ToGrpcStatus(api::EvaluateContact(*request, response));
 }
 
 grpc::Status WheelwearService::EvaluateWheelsetContact(
     grpc::ServerContext* context, const v1::EvaluateWheelsetContactRequest* request,
     v1::EvaluateWheelsetContactResponse* response) {
   if (grpc::Status a = Authorize(*context); !a.ok()) return a;
-  if (auto e = api::EvaluateWheelsetContact(*request, jobs_->Profiles(), response)) {
-    return {grpc::StatusCode::INVALID_ARGUMENT, *e};
-  }
-  return grpc::Status::OK;
+  return ToGrpcStatus(api::EvaluateWheelsetContact(*request, jobs_->Profiles(), response));
 }
 
 namespace {

@@ -94,7 +94,7 @@ grpc::Status SlurmExecutor::StartWork(const std::string& token, const v1::StartW
     // afresh; it goes on from the last checkpoint an earlier one reported, else from the start.
     storage::ExecutorStore(db).SetReportedSeq(id, 0);
     if (job.state() == v1::JOB_STATE_QUEUED) jobs.ChangeState(id, v1::JOB_STATE_RUNNING, "");
-    if (storage::Status s = storage::JobStore(db).Get(id, &job); !s.ok()) {
+    if (wheelwear::Status s = storage::JobStore(db).Get(id, &job); !s.ok()) {
       answer = StorageToGrpc(s);
       return;
     }
@@ -105,7 +105,7 @@ grpc::Status SlurmExecutor::StartWork(const std::string& token, const v1::StartW
         continue;
       }
       v1::Profile stored;
-      if (storage::Status s = storage::ProfileStore(db).Get(ref->name(), &stored); !s.ok()) {
+      if (wheelwear::Status s = storage::ProfileStore(db).Get(ref->name(), &stored); !s.ok()) {
         jobs.ChangeState(id, v1::JOB_STATE_FAILED, "spec: " + s.message());
         response->set_run(false);
         response->set_reason(s.message());
@@ -145,20 +145,20 @@ grpc::Status SlurmExecutor::ReportWork(const std::string& token,
     // One transaction per batch: its events and the count of those taken in commit together,
     // so a batch sent again after a lost answer is never taken in twice.
     bool ended = false;
-    const storage::Status s = db->Transaction("taking in the reports of " + id, [&] {
+    const wheelwear::Status s = db->Transaction("taking in the reports of " + id, [&] {
       std::uint64_t seq = request.first_worker_seq();
       for (const auto& e : request.events()) {
         const bool fresh = seq++ > record.reported_seq;
         // Only the end of the run is the worker's to say; RUNNING was set by StartWork.
         const bool own = e.event_case() != v1::JobEvent::kState || IsTerminal(e.state().state());
         if (fresh && own) {
-          if (storage::Status st = jobs.IngestLocked(id, e); !st.ok()) return st;
+          if (wheelwear::Status st = jobs.IngestLocked(id, e); !st.ok()) return st;
           ended = ended || (e.has_state() && IsTerminal(e.state().state()));
         }
       }
       // Behind the events it follows; a batch sent again carries the same one.
       if (request.has_checkpoint() && !ended) {
-        if (storage::Status c = storage::CheckpointStore(db).Put(
+        if (wheelwear::Status c = storage::CheckpointStore(db).Put(
                 id, jobs.LastSeq(id), request.checkpoint().simulated_time_s(),
                 request.checkpoint().SerializeAsString());
             !c.ok()) {
@@ -170,7 +170,7 @@ grpc::Status SlurmExecutor::ReportWork(const std::string& token,
     jobs.Publish(s.ok());
     if (!s.ok()) {
       // The worker tries again (UNAVAILABLE), as for a busy database; meanwhile it is reported.
-      if (s.code() == storage::Status::Code::kFull) jobs.StorageFull(s.message());
+      if (s.code() == wheelwear::Status::Code::kFull) jobs.StorageFull(s.message());
       answer = StorageToGrpc(s);
       return;
     }
@@ -213,7 +213,7 @@ void SlurmExecutor::HandOver(const std::vector<std::string>& ids) {
       }
       // A new token: the worker of an earlier attempt, should it still run, is refused.
       SlurmTask t{id, NewToken()};
-      if (storage::Status s =
+      if (wheelwear::Status s =
               storage::ExecutorStore(jobs.db()).Put(id, "slurm", t.token, NowMs(), attempt);
           !s.ok()) {
         jobs.ChangeState(id, v1::JOB_STATE_FAILED, s.message());

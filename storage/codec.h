@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "storage/status.h"
+#include "base/status.h"
 #include "wheelwear/v1/job.pb.h"
 
 namespace wheelwear::storage {

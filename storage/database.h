@@ -8,8 +8,8 @@
 #include <memory>
 #include <string>
 
+#include "base/status.h"
 #include "storage/codec.h"
-#include "storage/status.h"
 
 struct sqlite3;
 

@@ -7,7 +7,7 @@
 
 #include <sqlite3.h>
 
-#include "storage/status.h"
+#include "base/status.h"
 
 namespace wheelwear::storage {
 

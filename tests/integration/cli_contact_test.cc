@@ -219,9 +219,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{{"--normal-force-n", "5000", "--a-m", "0.005", "--b-m", "0.005", "--grid", "20"},
                 "--grid"},
         BadCase{{"--normal-force-n", "5000", "--a-m", "0.005", "--b-m", "0.005", "--exact", "1"},
-                "--exact: must be 0 or 2-100"},
+                "exact_elements_across: must be 0 or 2-100"},
         BadCase{{"--normal-force-n", "5000", "--a-m", "0.01", "--b-m", "0.0005", "--exact", "30"},
-                "--exact: 30 elements across this patch"},
+                "exact_elements_across: 30 elements across this patch"},
         BadCase{
             {"--normal-force-n", "5000", "--a-m", "0.005", "--b-m", "0.005", "--grid", "5000x5"},
             "grid_nx"},

@@ -172,6 +172,44 @@ TEST_F(DaemonTest, ServicesAndVersionThroughTheCli) {
                                      std::to_string(storage::Database::kSchemaVersion)));
 }
 
+// `wheelwear contact` answers alike through the daemon (--server) and in process, to the byte:
+// the table, the JSON with the exact theory beside FASTSIM, and the slip/work map, which needs
+// the response's cells. One conversion (api/contact) serves both.
+TEST_F(DaemonTest, TheContactCommandWritesTheSameThroughTheDaemonAsInProcess) {
+  const std::vector<std::string> patch = {
+      "contact", "--normal-force-n", "44482",  "--mu",  "0.6",   "--creep-x", "0.0019", "--creep-y",
+      "0.0011",  "--spin-per-m",     "0.4724", "--a-m", "0.008", "--b-m",     "0.004"};
+  auto with = [&](std::vector<std::string> head, std::vector<std::string> tail) {
+    head.insert(head.end(), patch.begin(), patch.end());
+    head.insert(head.end(), tail.begin(), tail.end());
+    return head;
+  };
+  const std::vector<std::string> remote = {"--server", daemon_->address()};
+  for (const std::vector<std::string>& tail :
+       {std::vector<std::string>{}, std::vector<std::string>{"--json", "--exact", "4"},
+        std::vector<std::string>{"--grid", "8x6", "--exact", "4"}}) {
+    const auto local = Cli(with({}, tail));
+    const auto served = Cli(with(remote, tail));
+    ASSERT_EQ(local.exit_code, 0) << local.err;
+    ASSERT_EQ(served.exit_code, 0) << served.err;
+    EXPECT_EQ(local.out, served.out);
+  }
+  const std::string local_map = (dir_.path() / "local.svg").string();
+  const std::string served_map = (dir_.path() / "served.svg").string();
+  ASSERT_EQ(Cli(with({}, {"--map", local_map})).exit_code, 0);
+  ASSERT_EQ(Cli(with(remote, {"--map", served_map})).exit_code, 0);
+  const std::string map = Slurp(local_map);
+  EXPECT_THAT(map, HasSubstr("<svg"));
+  EXPECT_EQ(map, Slurp(served_map));
+  // A bad input is refused alike, naming the API's field.
+  const auto bad_local = Cli(with({}, {"--exact", "1"}));
+  const auto bad_served = Cli(with(remote, {"--exact", "1"}));
+  EXPECT_EQ(bad_local.exit_code, 2);
+  EXPECT_EQ(bad_served.exit_code, 2);
+  EXPECT_THAT(bad_local.err, HasSubstr("exact_elements_across: must be 0 or 2-100"));
+  EXPECT_THAT(bad_served.err, HasSubstr("exact_elements_across: must be 0 or 2-100"));
+}
+
 // EvaluateContact answers what `wheelwear contact` prints for the same case.
 TEST_F(DaemonTest, EvaluateContactAnswersAsTheCli) {
   auto channel = grpc::CreateChannel(daemon_->address(), grpc::InsecureChannelCredentials());

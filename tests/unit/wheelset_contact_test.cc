@@ -36,8 +36,8 @@ v1::EvaluateWheelsetContactRequest Request(double shift_m, double yaw_rad = 0,
 
 v1::EvaluateWheelsetContactResponse Evaluate(const v1::EvaluateWheelsetContactRequest& r) {
   v1::EvaluateWheelsetContactResponse out;
-  const auto e = EvaluateWheelsetContact(r, BuiltinProfiles(), &out);
-  EXPECT_FALSE(e.has_value()) << *e;
+  const Status s = EvaluateWheelsetContact(r, BuiltinProfiles(), &out);
+  EXPECT_TRUE(s.ok()) << s.message();
   return out;
 }
 
@@ -244,9 +244,9 @@ TEST(WheelsetContact, BadInputNamesTheField) {
     auto r = Request(0.0);
     b.apply(&r);
     v1::EvaluateWheelsetContactResponse out;
-    const auto e = EvaluateWheelsetContact(r, BuiltinProfiles(), &out);
-    ASSERT_TRUE(e.has_value()) << b.field;
-    EXPECT_EQ(e->rfind(b.field, 0), 0u) << *e;
+    const Status s = EvaluateWheelsetContact(r, BuiltinProfiles(), &out);
+    ASSERT_EQ(s.code(), Status::Code::kInvalidArgument) << b.field;
+    EXPECT_EQ(s.message().rfind(b.field, 0), 0u) << s.message();
   }
 }
 

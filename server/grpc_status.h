@@ -1,0 +1,12 @@
+// The one mapping of the error type (base/status.h) to gRPC's status codes.
+#pragma once
+
+#include <grpcpp/support/status.h>
+
+#include "base/status.h"
+
+namespace wheelwear::server {
+
+grpc::Status ToGrpcStatus(const wheelwear::Status& status);
+
+}  // namespace wheelwear::server
