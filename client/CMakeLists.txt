@@ -6,7 +6,8 @@ add_library(wheelwear_client STATIC
 target_include_directories(wheelwear_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wheelwear_client
   PUBLIC wheelwear_proto wheelwear_sim wheelwear_api wheelwear_version CLI11::CLI11
-  PUBLIC nlohmann_json::nlohmann_json)
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE wheelwear_base)
 wheelwear_project_target(wheelwear_client)
 
 add_executable(wheelwear main.cc)

@@ -9,11 +9,11 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "api/jobspec.h"
+#include "base/cores.h"
 #include "client/cli.h"
 #include "client/run_outputs.h"
 #include "sim/profile/builtin.h"
@@ -80,7 +80,7 @@ void RunCase(const RunOptions& o) {
     if (o.threads > 0) {
       c.life->threads = o.threads;
     } else if (spec.life().threads() == 0) {
-      c.life->threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+      c.life->threads = base::UsableCores();
     }
     RunLifeCase(o, c, spec, tty);
     return;

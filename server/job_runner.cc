@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "api/jobspec.h"
+#include "base/cores.h"
 #include "sim/simulation/life.h"
 
 namespace wheelwear::server {
@@ -332,8 +333,13 @@ JobRunOutcome RunLifeJob(const simulation::Case& c, const JobEventSink& run_sink
       checkpoints.save(std::move(p));
     };
   }
+  // The case's threads, but no more than this process' cores: a daemon runs several jobs at once
+  // and a Slurm task has its own CPUs. The results do not depend on the threads
+  // (tests/unit/life_threads_test.cc).
+  simulation::LifeSettings settings = *c.life;
+  settings.threads = std::min(settings.threads, base::UsableCores());
   const simulation::LifeResult life = simulation::RunLife(
-      c, *c.life,
+      c, settings,
       [&](int sample, const simulation::LifeStep& step, double fraction) {
         if (sample != 0) return !stopped_by_sink;
         const double wall =

@@ -2,6 +2,7 @@
 # that runs on several threads, which the ThreadSanitizer pass runs (scripts/test.sh --tsan);
 # `ctest -L unit` matches them too.
 wheelwear_add_test(units_test SOURCES units_test.cc LIBS wheelwear_sim LABELS unit)
+wheelwear_add_test(base_cores_test SOURCES base_cores_test.cc LIBS wheelwear_base LABELS unit)
 wheelwear_add_test(storage_database_test SOURCES storage_database_test.cc
   LIBS wheelwear_storage SQLite::SQLite3 LABELS unit-threads)
 wheelwear_add_test(contact_hertz_test SOURCES contact_hertz_test.cc LIBS wheelwear_sim LABELS unit)
