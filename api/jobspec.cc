@@ -194,6 +194,16 @@ std::optional<std::string> ToTrackSetup(const wheelwear::v1::TrackGeometry& g,
   return std::nullopt;
 }
 
+wheelwear::v1::TrackGeometry EuropeanTrackGeometry() {
+  const geometry::TrackSetup en = geometry::EuropeanTrackSetup();
+  wheelwear::v1::TrackGeometry t;  // the cant left unset: 1:40, the default
+  t.set_rail_gauge_m(en.rail_gauge_m);
+  t.set_gauge_depth_m(en.gauge_depth_m);
+  t.set_wheelset_gauge_m(en.flange_back_distance_m);
+  t.set_nominal_rolling_radius_m(en.left_nominal_radius_m);
+  return t;
+}
+
 ProfileLookup BuiltinProfiles() {
   return
       [](const std::string& name, profile::ProfileKind) { return profile::BuiltinProfile(name); };
@@ -613,11 +623,20 @@ profile::Profile ProfileFromProto(const wheelwear::v1::Profile& in, profile::Pro
   return p;
 }
 
+profile::ProfileKind KindFromProto(wheelwear::v1::ProfileKind kind) {
+  return kind == wheelwear::v1::PROFILE_KIND_RAIL ? profile::ProfileKind::kRail
+                                                  : profile::ProfileKind::kWheel;
+}
+
+wheelwear::v1::ProfileKind KindToProto(profile::ProfileKind kind) {
+  return kind == profile::ProfileKind::kRail ? wheelwear::v1::PROFILE_KIND_RAIL
+                                             : wheelwear::v1::PROFILE_KIND_WHEEL;
+}
+
 wheelwear::v1::Profile ProfileToProto(const profile::Profile& p) {
   wheelwear::v1::Profile out;
   out.set_name(p.name);
-  out.set_kind(p.kind == profile::ProfileKind::kRail ? wheelwear::v1::PROFILE_KIND_RAIL
-                                                     : wheelwear::v1::PROFILE_KIND_WHEEL);
+  out.set_kind(KindToProto(p.kind));
   for (double y : p.y_m) out.add_y_m(y);
   for (double z : p.z_m) out.add_z_m(z);
   out.set_source(p.source);

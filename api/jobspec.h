@@ -58,6 +58,10 @@ std::optional<std::string> ResolveWheelsetProfiles(const wheelwear::v1::ProfileR
                                                    const ProfileLookup& lookup,
                                                    std::array<profile::Profile, 4>* out);
 
+// EN 15302's European set-up (geometry::EuropeanTrackSetup: 1435 mm gauge measured 14 mm
+// down, 1360 mm back to back, 460 mm wheels, the default 1:40 cant) as the API's track.
+wheelwear::v1::TrackGeometry EuropeanTrackGeometry();
+
 // The track of `g` over the defaults in `track` (unset fields keep them), validated; errors
 // name "track_geometry.<field>".
 std::optional<std::string> ToTrackSetup(const wheelwear::v1::TrackGeometry& g,
@@ -78,6 +82,10 @@ std::optional<std::string> ToFastsimCorrection(wheelwear::v1::CreepForceModel mo
 // Validates and converts. Empty on success; else "field.path: reason (got value)".
 std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const ProfileLookup& lookup,
                                   simulation::Case* out);
+
+// A profile's kind between the API and the physics (unspecified: a wheel).
+profile::ProfileKind KindFromProto(wheelwear::v1::ProfileKind kind);
+wheelwear::v1::ProfileKind KindToProto(profile::ProfileKind kind);
 
 // Profiles between the API and the physics (points as they are; kind as given).
 profile::Profile ProfileFromProto(const wheelwear::v1::Profile& p, profile::ProfileKind kind);

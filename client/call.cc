@@ -1,7 +1,6 @@
 #include "client/call.h"
 
 #include "client/connection.h"
-#include "sim/vehicle/half_car.h"
 
 namespace wheelwear::client {
 

@@ -4,8 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "sim/profile/builtin.h"
-#include "sim/profile/formats.h"
+#include "api/profiles.h"
 
 namespace wheelwear::client {
 
@@ -32,13 +31,6 @@ std::string ReadFileOrThrow(const std::string& path) {
   return text.str();
 }
 
-profile::Profile ReadProfileFile(const std::string& path, profile::ProfileKind kind,
-                                 const std::string& name) {
-  auto r = profile::ParseProfile(ReadFileOrThrow(path), kind, name, "file: " + path);
-  if (!r.profile) throw CommandError{kExitUsage, path + ": " + r.error};
-  return *std::move(r.profile);
-}
-
 void InlineCaseFiles(const std::string& case_file, const std::filesystem::path& case_dir,
                      wheelwear::v1::JobSpec* spec) {
   if (auto e = api::InlineCaseFiles(case_dir.string(), spec)) {
@@ -49,11 +41,13 @@ void InlineCaseFiles(const std::string& case_file, const std::filesystem::path& 
 api::ProfileLookup LocalProfiles(const std::filesystem::path& case_dir) {
   return [case_dir](const std::string& name,
                     profile::ProfileKind kind) -> std::optional<profile::Profile> {
-    if (auto p = profile::BuiltinProfile(name)) return p;
+    if (auto p = api::BuiltinProfiles()(name, kind)) return p;
     std::filesystem::path file(name);
     if (file.is_relative()) file = case_dir / file;
     if (!std::filesystem::is_regular_file(file)) return std::nullopt;
-    return ReadProfileFile(file.string(), kind, name);
+    wheelwear::v1::Profile read;
+    ThrowUnlessOk(api::ReadProfileFile(file.string(), api::KindToProto(kind), name, &read));
+    return api::ProfileFromProto(read, kind);
   };
 }
 

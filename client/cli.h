@@ -10,7 +10,6 @@
 
 #include "api/jobspec.h"
 #include "base/status.h"
-#include "sim/profile/profile.h"
 
 namespace wheelwear::client {
 
@@ -48,11 +47,6 @@ void ThrowUnlessOk(const wheelwear::Status& status);
 
 // The whole file, or CommandError{kExitUsage, "cannot read PATH"}.
 std::string ReadFileOrThrow(const std::string& path);
-
-// A profile file in any of the formats of sim/profile/formats.h (found from its content), named
-// `name`; or CommandError{kExitUsage, "PATH: line N: reason"}.
-profile::Profile ReadProfileFile(const std::string& path, profile::ProfileKind kind,
-                                 const std::string& name);
 
 // Profiles of a local case: built-in names first, then profile files of any format (relative to
 // the case file's folder).

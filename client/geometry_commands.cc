@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/profiles.h"
 #include "client/cli.h"
 #include "client/svg_plot.h"
 #include "sim/core/units.h"
@@ -35,11 +36,10 @@ profile::Profile LoadProfile(const std::string& name_or_file, profile::ProfileKi
     }
     return *p;
   }
-  try {
-    return ReadProfileFile(name_or_file, kind, name_or_file);
-  } catch (const CommandError& e) {
-    throw CommandError{e.exit_code, what + ": " + e.message};
-  }
+  wheelwear::v1::Profile read;
+  const Status s = api::ReadProfileFile(name_or_file, api::KindToProto(kind), name_or_file, &read);
+  if (!s.ok()) throw CommandError{kExitUsage, what + ": " + s.message()};
+  return api::ProfileFromProto(read, kind);
 }
 
 namespace {
@@ -434,9 +434,12 @@ void RegisterGeometryCommands(CLI::App& app) {
                                            "' (see wheelwear profiles builtin)"};
       }
       if (so->kind.empty()) throw CommandError{kExitUsage, "--kind: wheel or rail, for a file"};
-      p = ReadProfileFile(
-          so->name, so->kind == "rail" ? profile::ProfileKind::kRail : profile::ProfileKind::kWheel,
-          so->name);
+      wheelwear::v1::Profile read;
+      ThrowUnlessOk(api::ReadProfileFile(
+          so->name,
+          so->kind == "rail" ? wheelwear::v1::PROFILE_KIND_RAIL : wheelwear::v1::PROFILE_KIND_WHEEL,
+          so->name, &read));
+      p = api::ProfileFromProto(read, api::KindFromProto(read.kind()));
     }
     if (so->format == "json") {
       std::cout << json{{"name", p->name},

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/jobspec.h"
+#include "api/profiles.h"
 #include "client/call.h"
 #include "client/cli.h"
 #include "client/connection.h"
@@ -779,10 +780,9 @@ void RegisterJobCommands(CLI::App& app, const GlobalOptions& global) {
   upload->footer(
       "Example:\n  wheelwear profiles upload worn-7.txt --name fleet-wheel-7 --kind wheel");
   upload->callback([&global, uo]() {
-    const auto kind =
-        uo->kind == "rail" ? profile::ProfileKind::kRail : profile::ProfileKind::kWheel;
+    const auto kind = uo->kind == "rail" ? v1::PROFILE_KIND_RAIL : v1::PROFILE_KIND_WHEEL;
     v1::UploadProfileRequest request;
-    *request.mutable_profile() = api::ProfileToProto(ReadProfileFile(uo->file, kind, uo->name));
+    ThrowUnlessOk(api::ReadProfileFile(uo->file, kind, uo->name, request.mutable_profile()));
     request.set_overwrite(uo->overwrite);
     Call call = Connect(global);
     v1::Profile stored;

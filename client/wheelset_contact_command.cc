@@ -2,7 +2,6 @@
 // answered by the daemon's EvaluateWheelsetContact when one is named (--server or
 // $WHEELWEAR_SERVER) and by the same function in process otherwise.
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -10,11 +9,10 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include "api/profiles.h"
 #include "api/wheelset_contact.h"
 #include "client/call.h"
 #include "client/cli.h"
-#include "sim/geometry/wheelset_geometry.h"
-#include "sim/profile/builtin.h"
 
 namespace wheelwear::client {
 namespace {
@@ -30,33 +28,20 @@ struct WheelsetContactOptions : WheelsetOptions {
   std::string format = "text";
 };
 
-// A built-in profile by name; a local file read here and sent inline (the daemon cannot read the
-// client's files); any other name as a name (a profile stored in the daemon).
-v1::ProfileRef Ref(const std::string& arg, profile::ProfileKind kind) {
+v1::ProfileRef Ref(const std::string& arg, v1::ProfileKind kind) {
   v1::ProfileRef ref;
-  if (!profile::BuiltinProfile(arg) && std::filesystem::is_regular_file(arg)) {
-    *ref.mutable_inline_() = api::ProfileToProto(ReadProfileFile(arg, kind, arg));
-  } else {
-    ref.set_name(arg);
-  }
+  ThrowUnlessOk(api::ProfileRefOf(arg, kind, &ref));
   return ref;
 }
 
 v1::EvaluateWheelsetContactRequest Request(const WheelsetContactOptions& o) {
-  using profile::ProfileKind;
   v1::EvaluateWheelsetContactRequest r;
-  *r.mutable_left_wheel() = Ref(o.Wheel(true), ProfileKind::kWheel);
-  *r.mutable_right_wheel() = Ref(o.Wheel(false), ProfileKind::kWheel);
-  *r.mutable_left_rail() = Ref(o.Rail(true), ProfileKind::kRail);
-  *r.mutable_right_rail() = Ref(o.Rail(false), ProfileKind::kRail);
+  *r.mutable_left_wheel() = Ref(o.Wheel(true), v1::PROFILE_KIND_WHEEL);
+  *r.mutable_right_wheel() = Ref(o.Wheel(false), v1::PROFILE_KIND_WHEEL);
+  *r.mutable_left_rail() = Ref(o.Rail(true), v1::PROFILE_KIND_RAIL);
+  *r.mutable_right_rail() = Ref(o.Rail(false), v1::PROFILE_KIND_RAIL);
   v1::TrackGeometry* t = r.mutable_track();
-  if (o.setup == "en") {  // as `wheelwear geometry --setup en`
-    const geometry::TrackSetup en = geometry::EuropeanTrackSetup();
-    t->set_rail_gauge_m(en.rail_gauge_m);
-    t->set_gauge_depth_m(en.gauge_depth_m);
-    t->set_wheelset_gauge_m(en.flange_back_distance_m);
-    t->set_nominal_rolling_radius_m(en.left_nominal_radius_m);
-  }
+  if (o.setup == "en") *t = api::EuropeanTrackGeometry();  // as `wheelwear geometry --setup en`
   if (o.cant_rad) t->set_rail_cant_rad(*o.cant_rad);
   if (o.gauge_m) t->set_rail_gauge_m(*o.gauge_m);
   if (o.gauge_depth_m) t->set_gauge_depth_m(*o.gauge_depth_m);

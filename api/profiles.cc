@@ -1,0 +1,42 @@
+#include "api/profiles.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <utility>
+
+#include "api/jobspec.h"
+#include "sim/profile/builtin.h"
+#include "sim/profile/formats.h"
+
+namespace wheelwear::api {
+std::vector<std::string> BuiltinProfileNames() { return profile::BuiltinProfileNames(); }
+
+std::optional<wheelwear::v1::Profile> BuiltinProfile(const std::string& name) {
+  if (auto p = profile::BuiltinProfile(name)) return ProfileToProto(*p);
+  return std::nullopt;
+}
+
+Status ReadProfileFile(const std::string& path, wheelwear::v1::ProfileKind kind,
+                       const std::string& name, wheelwear::v1::Profile* out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::InvalidArgument("cannot read " + path);
+  std::stringstream text;
+  text << in.rdbuf();
+  auto r = profile::ParseProfile(text.str(), KindFromProto(kind), name, "file: " + path);
+  if (!r.profile) return Status::InvalidArgument(path + ": " + r.error);
+  *out = ProfileToProto(*r.profile);
+  return Status::Ok();
+}
+
+Status ProfileRefOf(const std::string& name_or_file, wheelwear::v1::ProfileKind kind,
+                    wheelwear::v1::ProfileRef* out) {
+  out->Clear();
+  if (!profile::BuiltinProfile(name_or_file) && std::filesystem::is_regular_file(name_or_file)) {
+    return ReadProfileFile(name_or_file, kind, name_or_file, out->mutable_inline_());
+  }
+  out->set_name(name_or_file);
+  return Status::Ok();
+}
+
+}  // namespace wheelwear::api
