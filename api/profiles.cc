@@ -10,12 +10,6 @@
 #include "sim/profile/formats.h"
 
 namespace wheelwear::api {
-std::vector<std::string> BuiltinProfileNames() { return profile::BuiltinProfileNames(); }
-
-std::optional<wheelwear::v1::Profile> BuiltinProfile(const std::string& name) {
-  if (auto p = profile::BuiltinProfile(name)) return ProfileToProto(*p);
-  return std::nullopt;
-}
 
 Status ReadProfileFile(const std::string& path, wheelwear::v1::ProfileKind kind,
                        const std::string& name, wheelwear::v1::Profile* out) {

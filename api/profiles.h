@@ -1,19 +1,13 @@
-// Profiles as the API's messages, for the commands that name them: the built-ins, profile files
-// of any format, and the references a request carries.
+// Profiles as the API's messages, for the commands that name them: profile files of any format,
+// and the references a request carries.
 #pragma once
 
-#include <optional>
 #include <string>
-#include <vector>
 
 #include "base/status.h"
 #include "wheelwear/v1/profile.pb.h"
 
 namespace wheelwear::api {
-
-// The built-in profiles' names, and one by name (none if there is no such built-in).
-std::vector<std::string> BuiltinProfileNames();
-std::optional<wheelwear::v1::Profile> BuiltinProfile(const std::string& name);
 
 // A profile file in any of the formats of sim/profile/formats.h (found from its content), of
 // `kind` and named `name`. INVALID_ARGUMENT "cannot read PATH" or "PATH: line N: reason".
