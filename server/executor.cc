@@ -22,27 +22,6 @@ const char* ExecutorKindName(ExecutorKind kind) {
   return kind == ExecutorKind::kSlurm ? "slurm" : "local";
 }
 
-grpc::Status StorageToGrpc(const wheelwear::Status& s) {
-  using C = wheelwear::Status::Code;
-  switch (s.code()) {
-    case C::kOk:
-      return grpc::Status::OK;
-    case C::kNotFound:
-      return {grpc::StatusCode::NOT_FOUND, s.message()};
-    case C::kAlreadyExists:
-      return {grpc::StatusCode::ALREADY_EXISTS, s.message()};
-    case C::kInvalidArgument:
-      return {grpc::StatusCode::INVALID_ARGUMENT, s.message()};
-    case C::kBusy:
-      return {grpc::StatusCode::UNAVAILABLE, s.message()};
-    case C::kFull:
-      // Transient for the caller: it holds on and tries again once space is freed.
-      return {grpc::StatusCode::UNAVAILABLE, "storage full (try again later): " + s.message()};
-    default:
-      return {grpc::StatusCode::INTERNAL, s.message()};
-  }
-}
-
 grpc::Status AuthorizeWorker(storage::Database* db, const std::string& job_id,
                              const std::string& token, storage::ExecutorJob* record) {
   if (token.empty() || !storage::ExecutorStore(db).Get(job_id, record).ok() ||

@@ -17,6 +17,7 @@
 
 #include <grpcpp/support/status.h>
 
+#include "server/grpc_status.h"
 #include "server/job_runner.h"
 #include "server/job_state.h"
 #include "sim/simulation/simulation.h"
@@ -126,9 +127,6 @@ class Executor {
   virtual grpc::Status ReportWork(const std::string& token, const v1::ReportWorkRequest& request,
                                   v1::ReportWorkResponse* response);
 };
-
-// A storage failure as the API answers it (a busy or full database: UNAVAILABLE, try again).
-grpc::Status StorageToGrpc(const wheelwear::Status& status);
 
 // The token check of the worker protocol: the same answer for an unknown job and a wrong token.
 grpc::Status AuthorizeWorker(storage::Database* db, const std::string& job_id,

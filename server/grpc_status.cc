@@ -12,7 +12,6 @@ grpc::Status ToGrpcStatus(const wheelwear::Status& status) {
       code = grpc::StatusCode::INVALID_ARGUMENT;
       break;
     case Code::kFailedPrecondition:
-    case Code::kReadOnly:
       code = grpc::StatusCode::FAILED_PRECONDITION;
       break;
     case Code::kNotFound:
@@ -25,11 +24,10 @@ grpc::Status ToGrpcStatus(const wheelwear::Status& status) {
       code = grpc::StatusCode::UNAVAILABLE;
       break;
     case Code::kFull:
-      code = grpc::StatusCode::RESOURCE_EXHAUSTED;
-      break;
+      // Transient for the caller: it holds on and tries again once space is freed.
+      return {grpc::StatusCode::UNAVAILABLE, "storage full (try again later): " + status.message()};
     case Code::kCorruption:
-      code = grpc::StatusCode::DATA_LOSS;
-      break;
+    case Code::kReadOnly:
     case Code::kIoError:
     case Code::kNewerSchema:
     case Code::kInternal:

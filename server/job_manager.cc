@@ -185,9 +185,9 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* jo
   }
   if (!s.ok()) {
     last_seq_.erase(j.job_id());
-    return StorageToGrpc(s);
+    return ToGrpcStatus(s);
   }
-  if (wheelwear::Status g = jobs.Get(j.job_id(), job); !g.ok()) return StorageToGrpc(g);
+  if (wheelwear::Status g = jobs.Get(j.job_id(), job); !g.ok()) return ToGrpcStatus(g);
   queue_.push_back(j.job_id());
   spdlog::info("job {} QUEUED", j.job_id());
   work_cv_.notify_one();
@@ -210,7 +210,7 @@ grpc::Status JobManager::Cancel(const std::string& job_id, v1::Job* job) {
   {
     std::lock_guard lock(mu_);
     storage::JobStore jobs(db_);
-    if (wheelwear::Status s = jobs.Get(job_id, job); !s.ok()) return StorageToGrpc(s);
+    if (wheelwear::Status s = jobs.Get(job_id, job); !s.ok()) return ToGrpcStatus(s);
     if (IsTerminal(job->state())) return grpc::Status::OK;
     cancel_requested_.insert(job_id);
     ++interrupts_;
@@ -221,7 +221,7 @@ grpc::Status JobManager::Cancel(const std::string& job_id, v1::Job* job) {
       queue_.erase(std::remove(queue_.begin(), queue_.end(), job_id), queue_.end());
       ChangeState(job_id, v1::JOB_STATE_CANCELLED, "cancelled");
     }
-    if (wheelwear::Status s = jobs.Get(job_id, job); !s.ok()) return StorageToGrpc(s);
+    if (wheelwear::Status s = jobs.Get(job_id, job); !s.ok()) return ToGrpcStatus(s);
   }
   if (elsewhere) executor_->CancelElsewhere(job_id, handle);
   return grpc::Status::OK;
@@ -231,7 +231,7 @@ grpc::Status JobManager::Delete(const std::string& job_id) {
   std::lock_guard lock(mu_);
   v1::Job job;
   if (wheelwear::Status s = storage::JobStore(db_).Get(job_id, &job); !s.ok()) {
-    return StorageToGrpc(s);
+    return ToGrpcStatus(s);
   }
   if (!IsTerminal(job.state())) {
     return {grpc::StatusCode::FAILED_PRECONDITION, "job " + job_id + " is " +
@@ -240,7 +240,7 @@ grpc::Status JobManager::Delete(const std::string& job_id) {
   }
   last_seq_.erase(job_id);
   hub_.Forget(job_id);
-  return StorageToGrpc(storage::JobStore(db_).Delete(job_id));
+  return ToGrpcStatus(storage::JobStore(db_).Delete(job_id));
 }
 
 grpc::Status JobManager::SubmitSweep(const v1::SubmitSweepRequest& request, v1::Sweep* sweep) {
@@ -293,7 +293,7 @@ grpc::Status JobManager::SubmitSweep(const v1::SubmitSweepRequest& request, v1::
   }
   if (!created.ok()) {
     for (const auto& j : jobs) last_seq_.erase(j.job_id());
-    return StorageToGrpc(created);
+    return ToGrpcStatus(created);
   }
   for (const auto& j : jobs) queue_.push_back(j.job_id());
   spdlog::info("sweep {} QUEUED with {} jobs", sweep_id, jobs.size());
@@ -312,7 +312,7 @@ grpc::Status JobManager::GetSweepLocked(const std::string& sweep_id, v1::Sweep* 
   std::vector<std::string> ids;
   if (wheelwear::Status s = storage::SweepStore(db_).Get(sweep_id, &request, &created_ms, &ids);
       !s.ok()) {
-    return StorageToGrpc(s);
+    return ToGrpcStatus(s);
   }
   sweep->set_sweep_id(sweep_id);
   *sweep->mutable_created_at() =
@@ -358,7 +358,7 @@ grpc::Status JobManager::Status(v1::ServerStatus* status) {
   status->set_queue_length(static_cast<std::uint32_t>(queue_.size()));
   std::map<std::string, std::uint32_t> counts;
   if (wheelwear::Status s = storage::JobStore(db_).CountByState(&counts); !s.ok()) {
-    return StorageToGrpc(s);
+    return ToGrpcStatus(s);
   }
   for (const auto& [state, n] : counts) (*status->mutable_jobs_by_state())[state] = n;
   status->set_running(counts.count("RUNNING") != 0 ? counts["RUNNING"] : 0u);

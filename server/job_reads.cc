@@ -13,7 +13,7 @@ namespace wheelwear::server {
 
 grpc::Status JobManager::Get(const std::string& job_id, v1::Job* job) {
   const Reading reading(this);
-  return StorageToGrpc(storage::JobStore(reading.db()).Get(job_id, job));
+  return ToGrpcStatus(storage::JobStore(reading.db()).Get(job_id, job));
 }
 
 grpc::Status JobManager::List(const v1::ListJobsRequest& request, v1::ListJobsResponse* response) {
@@ -36,7 +36,7 @@ grpc::Status JobManager::List(const v1::ListJobsRequest& request, v1::ListJobsRe
     }
   }
   if (wheelwear::Status s = storage::JobStore(reading.db()).List(f, &jobs); !s.ok()) {
-    return StorageToGrpc(s);
+    return ToGrpcStatus(s);
   }
   // A page ends at `size` jobs or at half a message, whichever comes first.
   const size_t max_bytes = options_.max_message_bytes / 2;
@@ -61,14 +61,15 @@ grpc::Status JobManager::Result(const std::string& job_id, v1::Result* result) {
   const Reading reading(this);
   storage::Database* const db = reading.db();
   v1::Job job;
-  if (wheelwear::Status s = storage::JobStore(db).Get(job_id, &job); !s.ok())
-    return StorageToGrpc(s);
+  if (wheelwear::Status s = storage::JobStore(db).Get(job_id, &job); !s.ok()) {
+    return ToGrpcStatus(s);
+  }
   const wheelwear::Status s = storage::ResultStore(db).Get(job_id, result);
   if (s.code() == wheelwear::Status::Code::kNotFound) {
     return {grpc::StatusCode::FAILED_PRECONDITION,
             "job " + job_id + " has no result (it is " + v1::JobStateName(job.state()) + ")"};
   }
-  return StorageToGrpc(s);
+  return ToGrpcStatus(s);
 }
 
 grpc::Status JobManager::History(const v1::GetWearHistoryRequest& request,
@@ -81,14 +82,14 @@ grpc::Status JobManager::History(const v1::GetWearHistoryRequest& request,
   storage::Database* const db = reading.db();
   v1::Job job;
   if (wheelwear::Status s = storage::JobStore(db).Get(request.job_id(), &job); !s.ok()) {
-    return StorageToGrpc(s);
+    return ToGrpcStatus(s);
   }
   std::vector<v1::ProfileSnapshot> snapshots;
   if (wheelwear::Status s = storage::SnapshotStore(db).History(
           request.job_id(), request.wheel(), request.min_distance_m(), request.max_distance_m(),
           &snapshots);
       !s.ok()) {
-    return StorageToGrpc(s);
+    return ToGrpcStatus(s);
   }
   history->set_job_id(request.job_id());
   history->set_wheel(request.wheel());
@@ -102,10 +103,11 @@ grpc::Status JobManager::RunEventsOfType(const std::string& job_id, const std::s
   const Reading reading(this);
   storage::Database* const db = reading.db();
   v1::Job job;
-  if (wheelwear::Status s = storage::JobStore(db).Get(job_id, &job); !s.ok())
-    return StorageToGrpc(s);
+  if (wheelwear::Status s = storage::JobStore(db).Get(job_id, &job); !s.ok()) {
+    return ToGrpcStatus(s);
+  }
   if (wheelwear::Status s = storage::EventLog(db).ReadOfType(job_id, type, events); !s.ok()) {
-    return StorageToGrpc(s);
+    return ToGrpcStatus(s);
   }
   if (events->empty()) {
     return {grpc::StatusCode::FAILED_PRECONDITION, "job " + job_id + " has no " + what +
@@ -161,13 +163,13 @@ grpc::Status JobManager::Events(const std::string& job_id, std::uint64_t after,
         const Reading reading(this);
         // The job first: when it had ended then, every event of it is stored by now.
         if (wheelwear::Status s = storage::JobStore(reading.db()).Get(job_id, &job); !s.ok()) {
-          return StorageToGrpc(s);
+          return ToGrpcStatus(s);
         }
         if (wheelwear::Status s = storage::EventLog(reading.db())
                                       .ReadAfter(job_id, after, kMaxEvents, &stored,
                                                  /*with_points=*/!light, kMaxStoredBytes);
             !s.ok()) {
-          return StorageToGrpc(s);
+          return ToGrpcStatus(s);
         }
       }
       for (auto& e : stored) {
@@ -241,9 +243,9 @@ grpc::Status JobManager::UploadProfile(const v1::UploadProfileRequest& request,
   }
   if (wheelwear::Status s = storage::ProfileStore(db_).Put(in, request.overwrite(), NowMs());
       !s.ok()) {
-    return StorageToGrpc(s);
+    return ToGrpcStatus(s);
   }
-  return StorageToGrpc(storage::ProfileStore(db_).Get(in.name(), stored));
+  return ToGrpcStatus(storage::ProfileStore(db_).Get(in.name(), stored));
 }
 
 grpc::Status JobManager::GetProfile(const std::string& name, v1::Profile* out) {
@@ -253,7 +255,7 @@ grpc::Status JobManager::GetProfile(const std::string& name, v1::Profile* out) {
   }
   const Reading reading(this);
   storage::Database* const db = reading.db();
-  return StorageToGrpc(storage::ProfileStore(db).Get(name, out));
+  return ToGrpcStatus(storage::ProfileStore(db).Get(name, out));
 }
 
 grpc::Status JobManager::ListProfiles(const v1::ListProfilesRequest& request,
@@ -265,7 +267,7 @@ grpc::Status JobManager::ListProfiles(const v1::ListProfilesRequest& request,
   if (wheelwear::Status s =
           storage::ProfileStore(db).List(request.kind(), size + 1, request.page_token(), &found);
       !s.ok()) {
-    return StorageToGrpc(s);
+    return ToGrpcStatus(s);
   }
   for (int i = 0; i < static_cast<int>(found.size()) && i < size; ++i) {
     *response->add_profiles() = found[static_cast<size_t>(i)];
@@ -285,7 +287,7 @@ grpc::Status JobManager::DeleteProfile(const std::string& name) {
     return {grpc::StatusCode::FAILED_PRECONDITION,
             "profile " + name + " is used by job " + *job + ", which has not ended"};
   }
-  return StorageToGrpc(storage::ProfileStore(db_).Delete(name));
+  return ToGrpcStatus(storage::ProfileStore(db_).Delete(name));
 }
 
 }  // namespace wheelwear::server

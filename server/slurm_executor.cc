@@ -14,7 +14,7 @@ namespace {
 grpc::Status WorkerJob(storage::Database* db, const std::string& id, const std::string& token,
                        storage::ExecutorJob* record, v1::Job* job) {
   if (grpc::Status s = AuthorizeWorker(db, id, token, record); !s.ok()) return s;
-  return StorageToGrpc(storage::JobStore(db).Get(id, job));
+  return ToGrpcStatus(storage::JobStore(db).Get(id, job));
 }
 
 }  // namespace
@@ -95,7 +95,7 @@ grpc::Status SlurmExecutor::StartWork(const std::string& token, const v1::StartW
     storage::ExecutorStore(db).SetReportedSeq(id, 0);
     if (job.state() == v1::JOB_STATE_QUEUED) jobs.ChangeState(id, v1::JOB_STATE_RUNNING, "");
     if (wheelwear::Status s = storage::JobStore(db).Get(id, &job); !s.ok()) {
-      answer = StorageToGrpc(s);
+      answer = ToGrpcStatus(s);
       return;
     }
     // Stored profiles travel inline: the worker has no database.
@@ -171,7 +171,7 @@ grpc::Status SlurmExecutor::ReportWork(const std::string& token,
     if (!s.ok()) {
       // The worker tries again (UNAVAILABLE), as for a busy database; meanwhile it is reported.
       if (s.code() == wheelwear::Status::Code::kFull) jobs.StorageFull(s.message());
-      answer = StorageToGrpc(s);
+      answer = ToGrpcStatus(s);
       return;
     }
     jobs.StorageWritable();
