@@ -4,12 +4,12 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <utility>
 
 #include <google/protobuf/util/json_util.h>
 
+#include "base/read_file.h"
 #include "sim/core/constants.h"
 #include "sim/core/field_error.h"
 #include "sim/profile/builtin.h"
@@ -227,11 +227,7 @@ namespace {
 std::optional<std::string> ReadBeside(const std::string& case_dir, const std::string& name,
                                       const std::string& field, std::string* text) {
   const std::filesystem::path path = std::filesystem::path(case_dir) / name;
-  std::ifstream in(path);
-  if (!in) return field + ": cannot read " + path.string();
-  std::stringstream all;
-  all << in.rdbuf();
-  *text = all.str();
+  if (!base::ReadFile(path.string(), text)) return field + ": cannot read " + path.string();
   return std::nullopt;
 }
 

@@ -1,11 +1,10 @@
 #include "api/profiles.h"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <utility>
 
 #include "api/jobspec.h"
+#include "base/read_file.h"
 #include "sim/profile/builtin.h"
 #include "sim/profile/formats.h"
 
@@ -13,11 +12,9 @@ namespace wheelwear::api {
 
 Status ReadProfileFile(const std::string& path, wheelwear::v1::ProfileKind kind,
                        const std::string& name, wheelwear::v1::Profile* out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::InvalidArgument("cannot read " + path);
-  std::stringstream text;
-  text << in.rdbuf();
-  auto r = profile::ParseProfile(text.str(), KindFromProto(kind), name, "file: " + path);
+  std::string text;
+  if (!base::ReadFile(path, &text)) return Status::InvalidArgument("cannot read " + path);
+  auto r = profile::ParseProfile(text, KindFromProto(kind), name, "file: " + path);
   if (!r.profile) return Status::InvalidArgument(path + ": " + r.error);
   *out = ProfileToProto(*r.profile);
   return Status::Ok();

@@ -1,10 +1,9 @@
 #include "client/cli.h"
 
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 
 #include "api/profiles.h"
+#include "base/read_file.h"
 
 namespace wheelwear::client {
 
@@ -24,11 +23,9 @@ void ThrowUnlessOk(const wheelwear::Status& status) {
 }
 
 std::string ReadFileOrThrow(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CommandError{kExitUsage, "cannot read " + path};
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  std::string text;
+  if (!base::ReadFile(path, &text)) throw CommandError{kExitUsage, "cannot read " + path};
+  return text;
 }
 
 void InlineCaseFiles(const std::string& case_file, const std::filesystem::path& case_dir,
