@@ -26,19 +26,6 @@ std::uint32_t Or(std::uint32_t value, std::uint32_t fallback) {
   return value != 0 ? value : fallback;
 }
 
-profile::WheelMeasures MeasuresFromProto(const wheelwear::v1::WheelMeasures& m) {
-  return {m.flange_height_m(), m.flange_thickness_m(), m.flange_slope_m(), m.hollow_m(),
-          m.vertical_flange_m()};
-}
-
-void MeasuresToProto(const profile::WheelMeasures& from, wheelwear::v1::WheelMeasures* to) {
-  to->set_flange_height_m(from.flange_height_m);
-  to->set_flange_thickness_m(from.flange_thickness_m);
-  to->set_flange_slope_m(from.flange_slope_m);
-  to->set_hollow_m(from.hollow_m);
-  to->set_vertical_flange_m(from.vertical_flange_m);
-}
-
 // The spec's route over the case's speed and friction, validated; errors name "route.<field>".
 std::optional<std::string> ToRouteSpec(const wheelwear::v1::Route& r, double speed_m_per_s,
                                        double friction, track::RouteSpec* out) {
@@ -619,6 +606,19 @@ profile::Profile ProfileFromProto(const wheelwear::v1::Profile& in, profile::Pro
   return p;
 }
 
+profile::WheelMeasures MeasuresFromProto(const wheelwear::v1::WheelMeasures& m) {
+  return {m.flange_height_m(), m.flange_thickness_m(), m.flange_slope_m(), m.hollow_m(),
+          m.vertical_flange_m()};
+}
+
+void MeasuresToProto(const profile::WheelMeasures& from, wheelwear::v1::WheelMeasures* to) {
+  to->set_flange_height_m(from.flange_height_m);
+  to->set_flange_thickness_m(from.flange_thickness_m);
+  to->set_flange_slope_m(from.flange_slope_m);
+  to->set_hollow_m(from.hollow_m);
+  to->set_vertical_flange_m(from.vertical_flange_m);
+}
+
 profile::ProfileKind KindFromProto(wheelwear::v1::ProfileKind kind) {
   return kind == wheelwear::v1::PROFILE_KIND_RAIL ? profile::ProfileKind::kRail
                                                   : profile::ProfileKind::kWheel;
@@ -733,14 +733,17 @@ std::vector<wheelwear::v1::WearDepth> ToWearDepth(const simulation::CaseResult& 
 }
 
 std::optional<std::string> AddWearDepth(const wheelwear::v1::WearDepth& d,
-                                        simulation::CaseResult* r) {
+                                        std::vector<wheelwear::v1::WearDepth>* depths) {
   if (d.wheel() < wheelwear::v1::WHEEL_LF || d.wheel() > wheelwear::v1::WHEEL_RR) {
     return "wheel: must be LF, RF, LR or RR (got " + std::to_string(d.wheel()) + ")";
   }
-  simulation::WheelResult& x = r->wheels[d.wheel() - 1];
-  if (d.first_element() != x.wear_grid_y_m.size()) {
+  size_t before = 0;
+  for (const auto& x : *depths) {
+    if (x.wheel() == d.wheel()) before += static_cast<size_t>(x.y_m_size());
+  }
+  if (d.first_element() != before) {
     return "first_element: " + std::to_string(d.first_element()) + " does not follow the " +
-           std::to_string(x.wear_grid_y_m.size()) + " elements before it";
+           std::to_string(before) + " elements before it";
   }
   if (d.laws_size() != wear::kWearLawCount) {
     return "laws: " + std::to_string(d.laws_size()) + " given, " +
@@ -757,12 +760,7 @@ std::optional<std::string> AddWearDepth(const wheelwear::v1::WearDepth& d,
              " values for " + std::to_string(d.y_m_size()) + " elements";
     }
   }
-  x.wear_grid_y_m.insert(x.wear_grid_y_m.end(), d.y_m().begin(), d.y_m().end());
-  for (int k = 0; k < wear::kWearLawCount; ++k) {
-    const auto& depth = d.laws(k).depth_mm_per_10000km();
-    x.laws[k].depth_mm_per_10000km.insert(x.laws[k].depth_mm_per_10000km.end(), depth.begin(),
-                                          depth.end());
-  }
+  depths->push_back(d);
   return std::nullopt;
 }
 
@@ -831,27 +829,6 @@ simulation::LifeStep LifeStepFromProto(const wheelwear::v1::LifeStep& x) {
     }
   }
   return step;
-}
-
-simulation::LifeResult LifeFromProto(const wheelwear::v1::LifeResult& r) {
-  simulation::LifeResult out;
-  out.samples.resize(1);
-  simulation::LifeSample& nominal = out.samples[0];
-  for (const auto& x : r.steps()) nominal.steps.push_back(LifeStepFromProto(x));
-  for (const auto& k : r.km_to_limit()) {
-    const int w = static_cast<int>(k.wheel()) - 1;
-    if (w < 0 || w > 3) continue;
-    nominal.wheels[w].reached = k.reached();
-    nominal.wheels[w].governing = k.governing();
-    nominal.wheels[w].error_m = k.error_km() * 1e3;
-    simulation::Percentiles& p = out.km_to_limit[w];
-    if (k.has_p10()) p.p10_m = k.p10() * 1e3;
-    if (k.has_p50()) p.p50_m = k.p50() * 1e3;
-    if (k.has_p90()) p.p90_m = k.p90() * 1e3;
-    p.governing = k.governing();
-    if (p.p50_m) nominal.wheels[w].distance_m = *p.p50_m;
-  }
-  return out;
 }
 
 }  // namespace wheelwear::api

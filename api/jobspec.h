@@ -87,6 +87,10 @@ std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const Prof
 profile::ProfileKind KindFromProto(wheelwear::v1::ProfileKind kind);
 wheelwear::v1::ProfileKind KindToProto(profile::ProfileKind kind);
 
+// A wheel's maintenance measures between the API and the physics.
+profile::WheelMeasures MeasuresFromProto(const wheelwear::v1::WheelMeasures& m);
+void MeasuresToProto(const profile::WheelMeasures& from, wheelwear::v1::WheelMeasures* to);
+
 // Profiles between the API and the physics (points as they are; kind as given).
 profile::Profile ProfileFromProto(const wheelwear::v1::Profile& p, profile::ProfileKind kind);
 wheelwear::v1::Profile ProfileToProto(const profile::Profile& p);
@@ -100,18 +104,16 @@ wheelwear::v1::Result ToResult(const simulation::CaseResult& r, bool wear);
 // element's).
 std::vector<wheelwear::v1::WearDepth> ToWearDepth(const simulation::CaseResult& r,
                                                   size_t max_values);
-// And back: appends one message's elements to its wheel's grid and law depths in `r`. Messages
-// must come in order; empty on success, else what is wrong with the message.
+// And back: checks that a message follows the ones before it in `depths` (its wheel's elements
+// in order, every law's depth at each) and appends it. Empty on success, else what is wrong
+// with the message.
 std::optional<std::string> AddWearDepth(const wheelwear::v1::WearDepth& d,
-                                        simulation::CaseResult* r);
+                                        std::vector<wheelwear::v1::WearDepth>* depths);
 
 // A life case's result: the nominal sample's steps, and each wheel's km to its first limit; and
 // the whole Result of a life job (its status, reason and life).
 wheelwear::v1::LifeResult ToLifeResult(const simulation::LifeResult& r);
 wheelwear::v1::Result ToResult(const simulation::LifeResult& r);
-// And back, as far as the API keeps it: the nominal sample's steps (without their profiles,
-// which the wear history holds) and each wheel's km to its limit.
-simulation::LifeResult LifeFromProto(const wheelwear::v1::LifeResult& r);
 // One step of a life as the API has it (without its profiles; its distance in km), and back.
 wheelwear::v1::LifeStep ToLifeStep(const simulation::LifeStep& step);
 simulation::LifeStep LifeStepFromProto(const wheelwear::v1::LifeStep& step);

@@ -30,4 +30,8 @@ Status ProfileRefOf(const std::string& name_or_file, wheelwear::v1::ProfileKind 
   return Status::Ok();
 }
 
+std::string ProfileText(const wheelwear::v1::Profile& p) {
+  return profile::FormatProfileText(ProfileFromProto(p, KindFromProto(p.kind())));
+}
+
 }  // namespace wheelwear::api

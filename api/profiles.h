@@ -20,4 +20,8 @@ Status ReadProfileFile(const std::string& path, wheelwear::v1::ProfileKind kind,
 Status ProfileRefOf(const std::string& name_or_file, wheelwear::v1::ProfileKind kind,
                     wheelwear::v1::ProfileRef* out);
 
+// A profile in the plain text format (sim/profile/profile.h): its name, kind and source in the
+// comments, then its points in mm.
+std::string ProfileText(const wheelwear::v1::Profile& p);
+
 }  // namespace wheelwear::api

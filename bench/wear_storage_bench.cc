@@ -1,6 +1,6 @@
 // What a wear job stores per simulated second (issue 22, item 7: at most 1/10 of the bytes of
 // schema version 3, every profile read back exactly). One real case, the 45 mph AAR empty tread
-// preset (10 s, every profile update), run once through the daemon's RunJob; its events are
+// preset (10 s, every profile update), run once through the daemon's api::RunJob; its events are
 // stored two ways in the same run:
 //   - v3, the baseline: as the build before schema version 4 stored them, each event whole in
 //     job_events and each snapshot whole again in profile_snapshots;
@@ -17,8 +17,8 @@
 #include <benchmark/benchmark.h>
 #include <sqlite3.h>
 
+#include "api/engine.h"
 #include "api/jobspec.h"
-#include "server/job_runner.h"
 #include "storage/schema.h"
 #include "storage/stores.h"
 
@@ -109,7 +109,7 @@ void BM_WearJobBytesPerSimulatedSecond(benchmark::State& state) {
     return;
   }
   std::vector<v1::JobEvent> events;
-  const server::JobRunOutcome outcome = server::RunJob(c, [&](v1::JobEvent e) {
+  const api::JobRunOutcome outcome = api::RunJob(c, [&](v1::JobEvent e) {
     events.push_back(std::move(e));
     return true;
   });

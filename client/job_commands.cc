@@ -100,8 +100,6 @@ simulation::Case JobCase(const Call& call, const v1::Job& job) {
   return c;
 }
 
-// What `wheelwear run` would hold at the end of the job's run, read back from the daemon: the
-// time history and, for wear runs, every profile of every wheel.
 // A wheel's stored profiles, streamed in chunks (any size; GetWearHistory is one message).
 v1::WearHistory ReadWearHistory(const Call& call, const v1::GetWearHistoryRequest& request) {
   grpc::ClientContext context;
@@ -118,9 +116,10 @@ v1::WearHistory ReadWearHistory(const Call& call, const v1::GetWearHistoryReques
   return all;
 }
 
-// A wear run's depth along each wheel's profile into `r`. A run stored by an older daemon has
-// none: then wear_depth.csv is left out, with a note.
-void ReadWearDepth(const Call& call, const std::string& job_id, simulation::CaseResult* r) {
+// A wear run's depth along each wheel's profile, each message checked to follow the ones before
+// it. A run stored by an older daemon has none: then wear_depth.csv is left out, with a note.
+void ReadWearDepth(const Call& call, const std::string& job_id,
+                   std::vector<v1::WearDepth>* depths) {
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + 10 * call.timeout);
   v1::GetWearDepthRequest request;
@@ -128,7 +127,7 @@ void ReadWearDepth(const Call& call, const std::string& job_id, simulation::Case
   auto reader = call.stub->GetWearDepth(&context, request);
   v1::WearDepth d;
   std::optional<std::string> error;
-  while (!error && reader->Read(&d)) error = api::AddWearDepth(d, r);
+  while (!error && reader->Read(&d)) error = api::AddWearDepth(d, depths);
   if (error) {
     context.TryCancel();
     throw CommandError{kExitUnreachable, "job " + job_id + ": its wear depth: " + *error};
@@ -141,70 +140,46 @@ void ReadWearDepth(const Call& call, const std::string& job_id, simulation::Case
   if (!s.ok()) call.Fail(s);
 }
 
-simulation::CaseResult StoredRun(const Call& call, const v1::Job& job, const v1::Result& result) {
-  simulation::CaseResult r;
-  grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + 10 * call.timeout);
-  v1::GetTimeHistoryRequest request;
-  request.set_job_id(job.job_id());
-  auto reader = call.stub->GetTimeHistory(&context, request);
-  v1::HistoryChunk chunk;
-  while (reader->Read(&chunk)) {
-    if (r.history.columns.empty()) {
-      r.history.columns.assign(chunk.columns().begin(), chunk.columns().end());
-    }
-    r.history.values.insert(r.history.values.end(), chunk.values().begin(), chunk.values().end());
+// What `wheelwear run` would hold at the end of the job's run, read back from the daemon: its
+// result, its time history and, for wear runs and lives, every profile of every wheel (a life's
+// one per step) and a run's wear depth.
+RunRecord StoredRecord(const Call& call, const v1::Job& job, const v1::Result& result) {
+  RunRecord r;
+  r.result = result;
+  if (!result.has_life()) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + 10 * call.timeout);
+    v1::GetTimeHistoryRequest request;
+    request.set_job_id(job.job_id());
+    auto reader = call.stub->GetTimeHistory(&context, request);
+    v1::HistoryChunk chunk;
+    while (reader->Read(&chunk)) r.AddHistory(chunk);
+    if (grpc::Status s = reader->Finish(); !s.ok()) call.Fail(s);
+    if (result.wheels_size() > 0) ReadWearDepth(call, job.job_id(), &r.wear_depth);
   }
-  if (grpc::Status s = reader->Finish(); !s.ok()) call.Fail(s);
-  if (result.wheels_size() > 0) ReadWearDepth(call, job.job_id(), &r);
-  for (const auto& w : result.wheels()) {
-    const int index = static_cast<int>(w.wheel()) - 1;
-    if (index < 0 || index > 3) continue;
-    r.wheels[index].profile_changes = static_cast<int>(w.profile_changes());
+  std::vector<v1::Wheel> wheels;
+  if (result.has_life()) {
+    wheels = {v1::WHEEL_LF, v1::WHEEL_RF, v1::WHEEL_LR, v1::WHEEL_RR};
+  } else {
+    for (const auto& w : result.wheels()) wheels.push_back(w.wheel());
+  }
+  for (const v1::Wheel w : wheels) {
     v1::GetWearHistoryRequest h;
     h.set_job_id(job.job_id());
-    h.set_wheel(w.wheel());
-    const v1::WearHistory history = ReadWearHistory(call, h);
-    for (const auto& snap : history.snapshots()) {
-      simulation::ProfileSnapshot s;
-      s.wheel = index;
-      s.sequence = static_cast<int>(snap.sequence());
-      s.simulated_time_s = snap.simulated_time_s();
-      s.distance_m = snap.distance_m();
-      s.wear_volume_m3 = snap.wear_volume_m3();
-      s.profile.y_m.assign(snap.y_m().begin(), snap.y_m().end());
-      s.profile.z_m.assign(snap.z_m().begin(), snap.z_m().end());
-      s.profile.name = std::string(WheelName(w.wheel())) + "-" + std::to_string(s.sequence);
-      r.snapshots.push_back(std::move(s));
-    }
+    h.set_wheel(w);
+    v1::WearHistory history = ReadWearHistory(call, h);
+    for (auto& snap : *history.mutable_snapshots()) r.snapshots.push_back(std::move(snap));
   }
   return r;
 }
 
-// A life job's outputs, as `wheelwear run` writes them: its steps from the result, each step's
-// profiles from the wear history (a snapshot's sequence is its step). Returns the steps.
-size_t FetchLife(const Call& call, const v1::Job& job, const v1::Result& stored,
-                 const std::string& out_dir) {
-  const simulation::Case c = JobCase(call, job);
-  simulation::LifeResult life = api::LifeFromProto(stored.life());
-  std::vector<simulation::LifeStep>& steps = life.samples[0].steps;
-  for (int w = 0; w < 4; ++w) {
-    v1::GetWearHistoryRequest h;
-    h.set_job_id(job.job_id());
-    h.set_wheel(static_cast<v1::Wheel>(w + 1));
-    const v1::WearHistory history = ReadWearHistory(call, h);
-    for (const auto& snap : history.snapshots()) {
-      if (snap.sequence() >= steps.size()) continue;
-      simulation::LifeStep& step = steps[snap.sequence()];
-      profile::Profile& p = step.profiles[w];
-      p = simulation::NewWheel(c, w);
-      p.y_m.assign(snap.y_m().begin(), snap.y_m().end());
-      p.z_m.assign(snap.z_m().begin(), snap.z_m().end());
-      p.name = simulation::LifeProfileName(w, step.distance_m);
-    }
+// A stored job's case as it ran, its defaults resolved (summary.json and the plots need it).
+api::CaseFacts JobFacts(const Call& call, const v1::Job& job) {
+  api::CaseFacts facts;
+  if (wheelwear::Status s = api::DescribeCase(job.spec(), ServerProfiles(call), &facts); !s.ok()) {
+    throw CommandError{kExitUnreachable, "job " + job.job_id() + ": " + s.message()};
   }
-  WriteLifeOutputs(life, stored, c, job.spec(), out_dir);
-  return steps.size();
+  return facts;
 }
 
 void PrintResult(const v1::Result& r) {
@@ -583,7 +558,7 @@ void RegisterJobCommands(CLI::App& app, const GlobalOptions& global) {
     const v1::Result r = call.Unary(&v1::Wheelwear::Stub::GetResult, request);
     if (ro->json) {
       const v1::Job job = GetJob(call, ro->job_id);
-      std::cout << SummaryJson(r, JobCase(call, job), job.spec()).dump(2) << "\n";
+      std::cout << SummaryJson(r, JobFacts(call, job), job.spec()).dump(2) << "\n";
     } else {
       PrintResult(r);
     }
@@ -607,16 +582,16 @@ void RegisterJobCommands(CLI::App& app, const GlobalOptions& global) {
     v1::GetResultRequest request;
     request.set_job_id(fo->job_id);
     const v1::Result stored = call.Unary(&v1::Wheelwear::Stub::GetResult, request);
+    const RunRecord r = StoredRecord(call, job, stored);
+    WriteOutputs(r, JobFacts(call, job), job.spec(), fo->out_dir);
     if (stored.has_life()) {
-      const size_t steps = FetchLife(call, job, stored, fo->out_dir);
-      std::printf("%s: %s; %zu life steps; outputs in %s\n", fo->job_id.c_str(),
-                  JobStateName(job.state()), steps, fo->out_dir.c_str());
+      std::printf("%s: %s; %d life steps; outputs in %s\n", fo->job_id.c_str(),
+                  JobStateName(job.state()), stored.life().steps_size(), fo->out_dir.c_str());
       return;
     }
-    const simulation::CaseResult r = StoredRun(call, job, stored);
-    WriteRunOutputs(r, stored, JobCase(call, job), job.spec(), fo->out_dir);
+    const size_t columns = std::max<size_t>(1, r.history_columns.size());
     std::printf("%s: %s; %zu history rows, %zu profiles; outputs in %s\n", fo->job_id.c_str(),
-                JobStateName(job.state()), r.history.rows(), r.snapshots.size(),
+                JobStateName(job.state()), r.history_values.size() / columns, r.snapshots.size(),
                 fo->out_dir.c_str());
   });
 

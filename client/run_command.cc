@@ -9,14 +9,16 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
-#include "api/jobspec.h"
+#include "api/engine.h"
+#include "api/outputs.h"
 #include "base/cores.h"
 #include "client/cli.h"
 #include "client/run_outputs.h"
-#include "sim/profile/builtin.h"
+#include "wheelwear/v1/names.h"
 
 namespace wheelwear::client {
 namespace {
@@ -28,83 +30,83 @@ struct RunOptions {
   int threads = 0;  // a life's; 0: the case's life.threads, else the machine's cores
 };
 
-// A life case: its steps as they come, then its outputs.
-void RunLifeCase(const RunOptions& o, const simulation::Case& c, const wheelwear::v1::JobSpec& spec,
-                 bool tty) {
-  const simulation::LifeResult life =
-      simulation::RunLife(c, *c.life, [&](int sample, const simulation::LifeStep& s, double f) {
-        if (tty) {
-          std::fprintf(stderr, "\r%s %3.0f%%  sample %d, %.0f km", ProgressBar(f).c_str(), f * 100,
-                       sample, s.distance_m / 1e3);
-          std::fflush(stderr);
-        }
-        return true;
-      });
-  if (tty) std::fprintf(stderr, "\n");
-  WriteLifeOutputs(life, api::ToResult(life), c, spec, o.out_dir);
-  std::printf("%s: %s%s; %zu steps, %d runs;", o.case_file.c_str(),
-              simulation::OutcomeName(life.outcome),
-              life.reason.empty() ? "" : (" (" + life.reason + ")").c_str(),
-              life.samples[0].steps.size(), life.samples[0].runs);
-  for (int w = 0; w < 4; ++w) {
-    const auto& p = life.km_to_limit[w];
-    if (p.p50_m) {
-      std::printf(" %s %.0f km (%s)", vehicle::WheelName(w), *p.p50_m / 1e3, p.governing.c_str());
-    } else {
-      std::printf(" %s beyond %.0f km", vehicle::WheelName(w), c.life->target_distance_m / 1e3);
+// The one line a finished run prints: its outcome and, per wheel, a life's km to its limit or a
+// run's lateral dynamics.
+void PrintOutcome(const RunOptions& o, const wheelwear::v1::Result& r, const api::CaseFacts& c) {
+  std::printf("%s: %s%s;", o.case_file.c_str(), r.status().c_str(),
+              r.reason().empty() ? "" : (" (" + r.reason() + ")").c_str());
+  if (r.has_life()) {
+    std::printf(" %d steps, %u runs;", r.life().steps_size(), r.life().runs());
+    for (const auto& k : r.life().km_to_limit()) {
+      if (k.has_p50()) {
+        std::printf(" %s %.0f km (%s)", wheelwear::v1::WheelName(k.wheel()), k.p50(),
+                    k.governing().c_str());
+      } else {
+        std::printf(" %s beyond %.0f km", wheelwear::v1::WheelName(k.wheel()),
+                    c.life_target_distance_m / 1e3);
+      }
     }
+    std::printf(";");
+  } else {
+    std::printf(
+        " max lateral front %.2f mm, rear %.2f mm; flange contact front %.1f %%, rear %.1f %% of "
+        "the time;",
+        r.max_abs_lateral_front_m() * 1e3, r.max_abs_lateral_rear_m() * 1e3,
+        r.flange_contact_time_fraction_front() * 100, r.flange_contact_time_fraction_rear() * 100);
   }
-  std::printf("; outputs in %s\n", o.out_dir.c_str());
-  if (!life.completed()) throw CommandError{kExitJobFailed, "life stopped: " + life.reason};
+  std::printf(" outputs in %s\n", o.out_dir.c_str());
 }
 
+// The case runs through the engine the daemon's workers use (api/engine.h), and its outputs are
+// written from the same messages a fetched job's are.
 void RunCase(const RunOptions& o) {
   wheelwear::v1::JobSpec spec;
   if (auto e = api::ParseCaseJson(ReadFileOrThrow(o.case_file), &spec)) {
     throw CommandError{kExitUsage, o.case_file + ": " + *e};
   }
   if (o.no_wear) spec.set_dynamics_only(true);
-  simulation::Case c;
   const auto case_dir = std::filesystem::path(o.case_file).parent_path();
   InlineCaseFiles(o.case_file, case_dir, &spec);
-  if (auto e = api::ToCase(spec, LocalProfiles(case_dir), &c)) {
-    throw CommandError{kExitUsage, o.case_file + ": " + *e};
+  // Locally a life uses every core unless told otherwise; its results do not depend on them.
+  if (spec.has_life() && (o.threads > 0 || spec.life().threads() == 0)) {
+    spec.mutable_life()->set_threads(
+        static_cast<std::uint32_t>(o.threads > 0 ? o.threads : base::UsableCores()));
+  }
+  const api::ProfileLookup profiles = LocalProfiles(case_dir);
+  api::CaseFacts facts;
+  if (wheelwear::Status s = api::DescribeCase(spec, profiles, &facts); !s.ok()) {
+    throw CommandError{kExitUsage, o.case_file + ": " + s.message()};
   }
   std::error_code ec;
   std::filesystem::create_directories(o.out_dir, ec);
   if (ec) throw CommandError{kExitUsage, "cannot create " + o.out_dir + ": " + ec.message()};
 
   const bool tty = isatty(STDERR_FILENO) != 0;
-  if (c.life) {
-    // Locally a life uses every core unless told otherwise; its results do not depend on them.
-    if (o.threads > 0) {
-      c.life->threads = o.threads;
-    } else if (spec.life().threads() == 0) {
-      c.life->threads = base::UsableCores();
-    }
-    RunLifeCase(o, c, spec, tty);
-    return;
-  }
-  auto progress = [tty](double t, double fraction) {
-    if (tty) {
-      std::fprintf(stderr, "\r%s %3.0f%%  t = %.2f s", ProgressBar(fraction).c_str(),
-                   fraction * 100, t);
+  RunRecord record;
+  auto sink = [&](wheelwear::v1::JobEvent e) {
+    if (tty && e.has_progress()) {
+      const auto& p = e.progress();
+      std::fprintf(stderr, "\r%s %3.0f%%  ", ProgressBar(p.fraction()).c_str(), p.fraction() * 100);
+      if (facts.life_target_distance_m > 0) {
+        std::fprintf(stderr, "%.0f km", p.distance_m() / 1e3);
+      } else {
+        std::fprintf(stderr, "t = %.2f s", p.simulated_time_s());
+      }
       std::fflush(stderr);
     }
+    record.Add(std::move(e));
     return true;
   };
-  const simulation::CaseResult r = simulation::RunCase(c, progress);
+  api::JobRunOutcome outcome;
+  ThrowUnlessOk(api::RunSpec(spec, profiles, sink, &outcome));
+  for (const wheelwear::v1::JobEvent& e : outcome.final_events) record.Add(e);
   if (tty) std::fprintf(stderr, "\n");
-  WriteRunOutputs(r, api::ToResult(r, !c.dynamics_only), c, spec, o.out_dir);
-  std::printf(
-      "%s: %s%s; max lateral front %.2f mm, rear %.2f mm; flange contact front %.1f %%, rear "
-      "%.1f %% of the time; outputs in %s\n",
-      o.case_file.c_str(), simulation::OutcomeName(r.outcome),
-      r.reason.empty() ? "" : (" (" + r.reason + ")").c_str(),
-      r.summary.max_abs_lateral_front_m * 1e3, r.summary.max_abs_lateral_rear_m * 1e3,
-      r.summary.flange_contact_time_fraction_front * 100,
-      r.summary.flange_contact_time_fraction_rear * 100, o.out_dir.c_str());
-  if (!r.completed()) throw CommandError{kExitJobFailed, "run stopped: " + r.reason};
+  WriteOutputs(record, facts, spec, o.out_dir);
+  PrintOutcome(o, record.result, facts);
+  if (record.result.status() != "completed") {
+    throw CommandError{kExitJobFailed, (facts.life_target_distance_m > 0 ? "life" : "run") +
+                                           std::string(" stopped: ") + record.result.reason()};
+  }
 }
 
 }  // namespace

@@ -1,28 +1,35 @@
-// The outputs of one run, written alike by `wheelwear run` (a local run) and `wheelwear fetch`
-// (a job of the daemon): summary.json, history.csv, lateral.svg and, with wear, every profile
-// (profiles/LF_0000.txt, ...), profiles.svg and consecutive.svg (docs/cases.md).
+// The outputs of one job, written alike by `wheelwear run` (a local run) and `wheelwear fetch`
+// (a job of the daemon) from the same messages: summary.json, history.csv, lateral.svg and, with
+// wear, every profile (profiles/LF_0000.txt, ...), profiles.svg and consecutive.svg; a life's
+// life.csv and measures.svg instead of the history (docs/cases.md).
 #pragma once
 
 #include <string>
+#include <vector>
 
-#include "sim/simulation/life.h"
-#include "sim/simulation/simulation.h"
+#include "api/outputs.h"
 #include "wheelwear/v1/job.pb.h"
 
 namespace wheelwear::client {
 
-// `r` needs its history, its snapshots and its wheels' profile changes; `result` is the API's
-// form of it (summary.json); `c` and `spec` the case. A file that cannot be written is a
-// CommandError.
-void WriteRunOutputs(const simulation::CaseResult& r, const wheelwear::v1::Result& result,
-                     const simulation::Case& c, const wheelwear::v1::JobSpec& spec,
-                     const std::string& out_dir);
+// A job's outputs as the API's messages: gathered from its events (a local run) or read back
+// from the daemon (a fetched job).
+struct RunRecord {
+  wheelwear::v1::Result result;
+  std::vector<std::string> history_columns;
+  std::vector<double> history_values;  // row-major
+  std::vector<wheelwear::v1::ProfileSnapshot> snapshots;
+  std::vector<wheelwear::v1::WearDepth> wear_depth;  // none from a daemon that kept none
 
-// A life case's outputs: summary.json (with `life`), life.csv (each step's measures and volumes
-// per wheel), measures.svg (each measure against km) and the profiles of every step as the
-// snapshots of a run (profiles/LF_0000.txt, ..., profiles.svg, consecutive.svg).
-void WriteLifeOutputs(const simulation::LifeResult& life, const wheelwear::v1::Result& result,
-                      const simulation::Case& c, const wheelwear::v1::JobSpec& spec,
-                      const std::string& out_dir);
+  // A time history chunk's values (its columns taken from the first).
+  void AddHistory(const wheelwear::v1::HistoryChunk& chunk);
+  // The part of the record an event carries (progress and state changes carry none).
+  void Add(wheelwear::v1::JobEvent e);
+};
+
+// Writes the record's files into `out_dir` (a life's when its result has one); `c` and `spec`
+// are the case. A file that cannot be written is a CommandError.
+void WriteOutputs(const RunRecord& r, const api::CaseFacts& c, const wheelwear::v1::JobSpec& spec,
+                  const std::string& out_dir);
 
 }  // namespace wheelwear::client

@@ -3,15 +3,13 @@
 #include <tuple>
 
 #include "api/contact.h"
-#include "sim/vehicle/half_car.h"
+#include "wheelwear/v1/names.h"
 
 namespace wheelwear::client {
 namespace {
 
-std::string_view LawName(wheelwear::v1::WearLaw law) {
-  return wear::WearLawName(law == wheelwear::v1::WEAR_LAW_ARCHARD ? wear::WearLawKind::kArchard
-                           : law == wheelwear::v1::WEAR_LAW_USFD  ? wear::WearLawKind::kUsfd
-                                                                  : wear::WearLawKind::kWork);
+const char* WheelName(int w) {
+  return wheelwear::v1::WheelName(static_cast<wheelwear::v1::Wheel>(w + 1));
 }
 
 nlohmann::json MeasuresJson(const wheelwear::v1::WheelMeasures& m) {
@@ -35,7 +33,7 @@ nlohmann::json LifeJson(const wheelwear::v1::LifeResult& life) {
       x["volume_m3"] = w.volume_m3();
       if (w.has_p10_measures()) x["p10"] = MeasuresJson(w.p10_measures());
       if (w.has_p90_measures()) x["p90"] = MeasuresJson(w.p90_measures());
-      wheels[vehicle::WheelName(static_cast<int>(w.wheel()) - 1)] = x;
+      wheels[WheelName(static_cast<int>(w.wheel()) - 1)] = x;
     }
     steps.push_back({{"distance_km", s.distance_km()},
                      {"wear_step_m", s.wear_step_m()},
@@ -44,19 +42,18 @@ nlohmann::json LifeJson(const wheelwear::v1::LifeResult& life) {
   }
   nlohmann::json km = nlohmann::json::object();
   for (const auto& k : life.km_to_limit()) {
-    km[vehicle::WheelName(static_cast<int>(k.wheel()) - 1)] = {
-        {"p10", Optional(k.has_p10(), k.p10())},
-        {"p50", Optional(k.has_p50(), k.p50())},
-        {"p90", Optional(k.has_p90(), k.p90())},
-        {"governing", k.governing()},
-        {"reached", k.reached()},
-        {"error_km", k.error_km()}};
+    km[WheelName(static_cast<int>(k.wheel()) - 1)] = {{"p10", Optional(k.has_p10(), k.p10())},
+                                                      {"p50", Optional(k.has_p50(), k.p50())},
+                                                      {"p90", Optional(k.has_p90(), k.p90())},
+                                                      {"governing", k.governing()},
+                                                      {"reached", k.reached()},
+                                                      {"error_km", k.error_km()}};
   }
   return {
       {"steps", steps}, {"km_to_limit", km}, {"samples", life.samples()}, {"runs", life.runs()}};
 }
 
-nlohmann::json SummaryJson(const wheelwear::v1::Result& r, const simulation::Case& c,
+nlohmann::json SummaryJson(const wheelwear::v1::Result& r, const api::CaseFacts& c,
                            const wheelwear::v1::JobSpec& spec) {
   nlohmann::json summary = {
       {"status", r.status()},
@@ -65,19 +62,18 @@ nlohmann::json SummaryJson(const wheelwear::v1::Result& r, const simulation::Cas
       {"distance_m", r.distance_m()},
       {"steps", r.steps()},
       {"case",
-       {{"wheel_profile", c.wheel.name},
-        {"rail_profile", c.rail.name},
-        {"speed_m_per_s", c.vehicle.speed_m_per_s},
+       {{"wheel_profile", c.wheel_profile},
+        {"rail_profile", c.rail_profile},
+        {"speed_m_per_s", c.speed_m_per_s},
         {"load", spec.load() == wheelwear::v1::VEHICLE_LOAD_FULL ? "full" : "empty"},
-        {"fra_class", c.alignment.fra_class},
-        {"amplitude_multiplier", c.alignment.amplitude_multiplier},
-        {"alignment_scale",
-         c.alignment.scale == track::AlignmentScale::kThesisRuns ? "thesis-runs" : "as-printed"},
-        {"seed", c.alignment.seed},
-        {"time_step_s", c.dynamics.time_step_s},
+        {"fra_class", c.fra_class},
+        {"amplitude_multiplier", c.amplitude_multiplier},
+        {"alignment_scale", c.alignment_scale},
+        {"seed", c.seed},
+        {"time_step_s", c.time_step_s},
         {"geometry_refresh_interval_s", c.geometry_refresh_interval_s},
-        {"contact_patches_per_wheel", c.vehicle.max_patches_per_wheel},
-        {"contact_model", c.vehicle.non_hertz ? "kik-piotrowski" : "hertz"},
+        {"contact_patches_per_wheel", c.contact_patches_per_wheel},
+        {"contact_model", c.contact_model},
         {"creep_force_model", api::CreepForceModelName(spec.creep_force_model())}}},
       {"dynamics",
        {{"max_abs_lateral_m",
@@ -90,28 +86,19 @@ nlohmann::json SummaryJson(const wheelwear::v1::Result& r, const simulation::Cas
   // Each wheel's and rail's own profile, where the case gives them (wheel_profiles,
   // right_rail_profile); otherwise the names above.
   nlohmann::json& k = summary["case"];
-  for (int w = 0; w < 4; ++w) {
-    k["wheel_profiles"][vehicle::WheelName(w)] = simulation::NewWheel(c, w).name;
-  }
-  k["rail_profiles"] = {{"left", simulation::RailOf(c, true).name},
-                        {"right", simulation::RailOf(c, false).name}};
-  for (int w = 0; w < 4; ++w) {
-    k["wheel_radii_m"][vehicle::WheelName(w)] = simulation::NominalRadiusM(c, w);
-  }
+  for (int w = 0; w < 4; ++w) k["wheel_profiles"][WheelName(w)] = c.wheel_profiles[w];
+  k["rail_profiles"] = {{"left", c.rail_profiles[0]}, {"right", c.rail_profiles[1]}};
+  for (int w = 0; w < 4; ++w) k["wheel_radii_m"][WheelName(w)] = c.wheel_radii_m[w];
   // A life's operating cases, their shares as fractions of the mileage.
-  if (c.life && !c.life->operating_cases.empty()) {
-    const std::vector<double> share = simulation::ShareFractions(c.life->operating_cases);
+  if (!c.operating_cases.empty()) {
     nlohmann::json cases = nlohmann::json::array();
-    for (size_t i = 0; i < c.life->operating_cases.size(); ++i) {
-      const simulation::OperatingCase& o = c.life->operating_cases[i];
-      const auto& given = spec.life().operating_cases(static_cast<int>(i));
-      const auto load = given.has_load() ? given.load() : spec.load();
+    for (const api::CaseFacts::OperatingCase& o : c.operating_cases) {
       cases.push_back({{"name", o.name},
-                       {"share", share[i]},
-                       {"load", load == wheelwear::v1::VEHICLE_LOAD_FULL ? "full" : "empty"},
-                       {"speed_m_per_s", o.c->vehicle.speed_m_per_s},
-                       {"friction_coefficient", o.c->vehicle.friction_coefficient},
-                       {"time_step_s", o.c->dynamics.time_step_s}});
+                       {"share", o.share},
+                       {"load", o.full_load ? "full" : "empty"},
+                       {"speed_m_per_s", o.speed_m_per_s},
+                       {"friction_coefficient", o.friction_coefficient},
+                       {"time_step_s", o.time_step_s}});
     }
     k["operating_cases"] = cases;
   }
@@ -146,7 +133,7 @@ nlohmann::json SummaryJson(const wheelwear::v1::Result& r, const simulation::Cas
   if (c.dynamics_only) return summary;
   nlohmann::json wheels = nlohmann::json::object();
   for (const auto& x : r.wheels()) {
-    wheels[vehicle::WheelName(static_cast<int>(x.wheel()) - 1)] = {
+    wheels[WheelName(static_cast<int>(x.wheel()) - 1)] = {
         {"relative_wear_rate", x.relative_wear_rate()},
         {"wear_rate_m3_per_m", x.wear_rate_m3_per_m()},
         {"wear_rate_m3_per_s", x.wear_rate_m3_per_s()},
@@ -155,9 +142,9 @@ nlohmann::json SummaryJson(const wheelwear::v1::Result& r, const simulation::Cas
         {"volume_m3", x.volume_m3()},
         {"work_j", x.work_j()},
         {"sliding_distance_m", x.sliding_distance_m()}};
-    auto& wheel = wheels[vehicle::WheelName(static_cast<int>(x.wheel()) - 1)];
+    auto& wheel = wheels[WheelName(static_cast<int>(x.wheel()) - 1)];
     for (const auto& l : x.laws()) {
-      wheel["laws"][std::string(LawName(l.law()))] = {
+      wheel["laws"][api::WearLawName(l.law())] = {
           {"volume_m3", l.volume_m3()},
           {"volume_mm3_per_km", l.volume_mm3_per_km()},
           {"max_depth_mm_per_10000km", l.max_depth_mm_per_10000km()}};
@@ -169,11 +156,10 @@ nlohmann::json SummaryJson(const wheelwear::v1::Result& r, const simulation::Cas
     }
   }
   summary["wheels"] = wheels;
-  summary["wear"] = {
-      {"driving_law", std::string(wear::WearLawName(c.wear.driving))},
-      {"scale_factor", c.wear.scale_factor},
-      {"wear_index_m2_per_n", c.wear.scale_factor > 0 ? 0.0 : c.wear.wear_index_m2_per_n},
-      {"update_threshold_m3", c.wear.update_threshold_m3}};
+  summary["wear"] = {{"driving_law", c.driving_law},
+                     {"scale_factor", c.scale_factor},
+                     {"wear_index_m2_per_n", c.wear_index_m2_per_n},
+                     {"update_threshold_m3", c.update_threshold_m3}};
   return summary;
 }
 

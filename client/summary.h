@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sim/simulation/simulation.h"
+#include "api/outputs.h"
 #include "wheelwear/v1/job.pb.h"
 
 namespace wheelwear::client {
@@ -12,7 +12,8 @@ namespace wheelwear::client {
 // summary.json's `life` section (life cases): its steps and each wheel's km to its limit.
 nlohmann::json LifeJson(const wheelwear::v1::LifeResult& life);
 
-nlohmann::json SummaryJson(const wheelwear::v1::Result& result, const simulation::Case& c,
+// `c` and `spec` are the case the result is of.
+nlohmann::json SummaryJson(const wheelwear::v1::Result& result, const api::CaseFacts& c,
                            const wheelwear::v1::JobSpec& spec);
 
 }  // namespace wheelwear::client

@@ -1,7 +1,7 @@
 # wheelwear_server: the daemon's job manager and gRPC service; wheelweard: its program.
 add_library(wheelwear_server STATIC
   auth.cc daemon.cc event_hub.cc executor.cc grpc_status.cc job_events.cc job_host.cc
-  job_manager.cc job_reads.cc job_runner.cc local_executor.cc request_checks.cc service.cc
+  job_manager.cc job_reads.cc local_executor.cc request_checks.cc service.cc
   slurm.cc slurm_executor.cc sweep_expansion.cc watch_reactor.cc worker.cc)
 target_include_directories(wheelwear_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wheelwear_server

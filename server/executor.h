@@ -17,8 +17,8 @@
 
 #include <grpcpp/support/status.h>
 
+#include "api/engine.h"
 #include "server/grpc_status.h"
-#include "server/job_runner.h"
 #include "server/job_state.h"
 #include "sim/simulation/simulation.h"
 #include "storage/database.h"
@@ -39,7 +39,7 @@ struct LocalRun {
   // run_index of the last event already stored: a replay after a crash makes them again and
   // they are not stored twice.
   std::uint64_t stored = 0;
-  std::optional<EngineState> resume;  // a replay's checkpoint, when it has one
+  std::optional<api::EngineState> resume;  // a replay's checkpoint, when it has one
   std::uint64_t resume_run_index = 0;
   std::uint64_t interrupts = 0;  // the lifecycle's count of interruptions the run has seen
   bool shutting_down = false;    // the daemon is stopping: the run checkpoints and stops
@@ -87,7 +87,7 @@ class JobHost {
   virtual bool MayGoOn(const std::string& id, LocalRun* run) = 0;
   virtual void Append(const std::string& id, v1::JobEvent event) = 0;
   virtual void SaveCheckpoint(const std::string& id, v1::EngineCheckpoint checkpoint) = 0;
-  virtual void EndLocalRun(const std::string& id, const JobRunOutcome& outcome) = 0;
+  virtual void EndLocalRun(const std::string& id, const api::JobRunOutcome& outcome) = 0;
   virtual std::chrono::milliseconds checkpoint_interval() const = 0;
 
   // Runs `body` with the lifecycle's lock held (for executors that keep records in storage).

@@ -1,8 +1,8 @@
 #include <spdlog/spdlog.h>
 
+#include "api/engine.h"
 #include "api/jobspec.h"
 #include "server/job_manager.h"
-#include "server/job_runner.h"
 #include "storage/stores.h"
 
 namespace wheelwear::server {
@@ -69,12 +69,12 @@ std::optional<LocalRun> JobManager::BeginLocalRun(const std::string& id) {
   std::string how;
   if (replay) {
     v1::EngineCheckpoint cp;
-    EngineState parsed;
-    if (StoredCheckpoint(id, &cp) && CheckpointFromProto(cp, run.c, &parsed)) {
+    api::EngineState parsed;
+    if (StoredCheckpoint(id, &cp) && api::CheckpointFromProto(cp, run.c, &parsed)) {
       run.resume = std::move(parsed);
       run.resume_run_index = cp.run_index();
       how = "resumed after the daemon stopped: going on from its checkpoint at " +
-            CheckpointPlace(cp);
+            api::CheckpointPlace(cp);
     } else {
       how =
           "resumed after the daemon stopped: replaying the run from its start, skipping its "
@@ -105,7 +105,7 @@ void JobManager::SaveCheckpoint(const std::string& id, v1::EngineCheckpoint chec
   writer_->Append(id, std::make_shared<const v1::EngineCheckpoint>(std::move(checkpoint)));
 }
 
-void JobManager::EndLocalRun(const std::string& id, const JobRunOutcome& outcome) {
+void JobManager::EndLocalRun(const std::string& id, const api::JobRunOutcome& outcome) {
   {
     std::lock_guard lock(mu_);
     if (outcome.cancelled && stopping_ && cancel_requested_.count(id) == 0) {

@@ -146,7 +146,7 @@ class JobManager final : private JobHost, private LockedJobs {
   bool MayGoOn(const std::string& id, LocalRun* run) override;
   void Append(const std::string& id, v1::JobEvent event) override;
   void SaveCheckpoint(const std::string& id, v1::EngineCheckpoint checkpoint) override;
-  void EndLocalRun(const std::string& id, const JobRunOutcome& outcome) override;
+  void EndLocalRun(const std::string& id, const api::JobRunOutcome& outcome) override;
   std::chrono::milliseconds checkpoint_interval() const override {
     return options_.checkpoint_interval;
   }

@@ -1,5 +1,5 @@
 // The local executor: `workers` threads of the daemon, each taking the next queued job and
-// running it to its end (job_runner.h), its events handed to the lifecycle as they come.
+// running it to its end (api/engine.h), its events handed to the lifecycle as they come.
 #pragma once
 
 #include <thread>

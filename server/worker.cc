@@ -6,9 +6,9 @@
 #include <grpcpp/grpcpp.h>
 #include <spdlog/spdlog.h>
 
+#include "api/engine.h"
 #include "api/jobspec.h"
 #include "server/auth.h"
-#include "server/job_runner.h"
 #include "wheelwear/v1/service.grpc.pb.h"
 
 namespace wheelwear::server {
@@ -146,17 +146,17 @@ int RunWorker(const WorkerOptions& options) {
   // A run again after an earlier worker died: its first events are stored already, and it goes
   // on from the last checkpoint that worker reported when there is one for this case.
   const std::uint64_t stored = start.skip_events();
-  JobCheckpoints checkpoints;
-  EngineState resume;
-  if (start.has_checkpoint() && CheckpointFromProto(start.checkpoint(), c, &resume)) {
+  api::JobCheckpoints checkpoints;
+  api::EngineState resume;
+  if (start.has_checkpoint() && api::CheckpointFromProto(start.checkpoint(), c, &resume)) {
     checkpoints.resume = &resume;
     checkpoints.resume_run_index = start.checkpoint().run_index();
     spdlog::info("job {}: going on from its checkpoint at {}", options.job_id,
-                 CheckpointPlace(start.checkpoint()));
+                 api::CheckpointPlace(start.checkpoint()));
   } else if (stored > 0) {
     spdlog::info("job {}: replaying {} stored events", options.job_id, stored);
   }
-  checkpoints.due = CheckpointEvery(options.checkpoint_interval);
+  checkpoints.due = api::CheckpointEvery(options.checkpoint_interval);
   checkpoints.save = [&](v1::EngineCheckpoint cp) {
     // With the events of a batch it must fit the daemon's message size; a larger one (a long
     // run's time history) is left out, and a next attempt replays instead.
@@ -164,7 +164,7 @@ int RunWorker(const WorkerOptions& options) {
     reporter.SetCheckpoint(std::move(cp));
     reporter.Flush();
   };
-  const JobRunOutcome outcome = RunJob(
+  const api::JobRunOutcome outcome = api::RunJob(
       c,
       [&](v1::JobEvent e) {
         if (e.run_index() <= stored) return true;
@@ -188,7 +188,7 @@ int RunWorker(const WorkerOptions& options) {
     return 3;
   }
   spdlog::info("job {}: {}", options.job_id,
-               FinalState(outcome) == v1::JOB_STATE_SUCCEEDED ? "succeeded" : "stopped");
+               api::FinalState(outcome) == v1::JOB_STATE_SUCCEEDED ? "succeeded" : "stopped");
   return 0;
 }
 

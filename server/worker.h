@@ -1,6 +1,6 @@
 // `wheelweard worker`: runs one job for an executor other than the local pool (a Slurm array
 // task). It fetches the job from the daemon, runs the same simulation as a local worker
-// (server/job_runner.h) and reports the events back in batches, retrying while the daemon is
+// (api/engine.h) and reports the events back in batches, retrying while the daemon is
 // unreachable (a restart), so the daemon stays the only writer of its database.
 #pragma once
 

@@ -220,13 +220,15 @@ Profile Mirrored(const Profile& p) {
   return m;
 }
 
-double HeightAtM(const Profile& p, double y) {
-  const auto it = std::lower_bound(p.y_m.begin(), p.y_m.end(), y);
-  if (it == p.y_m.begin()) return p.z_m.front();
-  if (it == p.y_m.end()) return p.z_m.back();
-  const size_t k = static_cast<size_t>(it - p.y_m.begin());
-  const double t = (y - p.y_m[k - 1]) / (p.y_m[k] - p.y_m[k - 1]);
-  return p.z_m[k - 1] + t * (p.z_m[k] - p.z_m[k - 1]);
+double HeightAtM(const Profile& p, double y) { return HeightAtM(p.y_m, p.z_m, y); }
+
+double HeightAtM(std::span<const double> ys, std::span<const double> zs, double y) {
+  const auto it = std::lower_bound(ys.begin(), ys.end(), y);
+  if (it == ys.begin()) return zs.front();
+  if (it == ys.end()) return zs.back();
+  const size_t k = static_cast<size_t>(it - ys.begin());
+  const double t = (y - ys[k - 1]) / (ys[k] - ys[k - 1]);
+  return zs[k - 1] + t * (zs[k] - zs[k - 1]);
 }
 
 std::vector<double> CircleCurvatures(const Profile& profile, double base_m) {

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -33,8 +34,9 @@ struct Profile {
 inline constexpr size_t kMinPoints = 20;
 inline constexpr size_t kMaxPoints = 20000;
 
-// z at y, linearly between the points (the end values outside them).
+// z at y, linearly between the points (the end values outside them); and of points given apart.
 double HeightAtM(const Profile& profile, double y_m);
+double HeightAtM(std::span<const double> ys_m, std::span<const double> zs_m, double y_m);
 
 // Checks what a usable profile needs. Empty when valid; otherwise one line with the reason.
 // (Line numbers are the parser's; here points count from 1.)

@@ -202,7 +202,7 @@ class WearProcess {
     s.distance_m = distance;
     s.wear_volume_m3 = wheels_[w]->removed_volume_m3();
     s.profile = wheels_[w]->profile();
-    s.profile.name = std::string(vehicle::WheelName(w)) + "-" + std::to_string(sequence);
+    s.profile.name = RunProfileName(w, sequence);
     if (callback_) callback_(s);
     result_->snapshots.push_back(std::move(s));
   }
@@ -290,6 +290,10 @@ class SegmentSums {
 }  // namespace
 
 const char* OutcomeName(Outcome o) { return o == Outcome::kCompleted ? "completed" : "stopped"; }
+
+std::string RunProfileName(int wheel, int sequence) {
+  return std::string(vehicle::WheelName(wheel)) + "-" + std::to_string(sequence);
+}
 
 double NominalRadiusM(const Case& c, int w) {
   if (c.own_radii_m[w] > 0) return c.own_radii_m[w];

@@ -54,6 +54,9 @@ struct Case {
   std::optional<LifeSettings> life;
 };
 
+// The name of a wheel's profile after its `sequence`-th change in a run: "LF-3".
+std::string RunProfileName(int wheel, int sequence);
+
 // A wheel's nominal rolling radius at its taping line (w: vehicle::Wheel, LF, RF, LR, RR): its
 // own, or the track's for its side.
 double NominalRadiusM(const Case& c, int w);

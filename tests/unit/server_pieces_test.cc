@@ -155,7 +155,7 @@ class FakeHost final : public JobHost {
     appended_[id].push_back(std::move(event));
   }
   void SaveCheckpoint(const std::string&, v1::EngineCheckpoint) override {}
-  void EndLocalRun(const std::string& id, const JobRunOutcome& outcome) override {
+  void EndLocalRun(const std::string& id, const api::JobRunOutcome& outcome) override {
     std::lock_guard lock(mu_);
     ended_[id] = outcome;
   }
@@ -168,7 +168,7 @@ class FakeHost final : public JobHost {
   std::map<std::string, int> cancel_after_;
   std::map<std::string, int> asked_;
   std::map<std::string, std::vector<v1::JobEvent>> appended_;
-  std::map<std::string, JobRunOutcome> ended_;
+  std::map<std::string, api::JobRunOutcome> ended_;
 };
 
 TEST(LocalExecutor, RunsEveryQueuedJobToItsEndThroughTheHost) {
@@ -184,7 +184,7 @@ TEST(LocalExecutor, RunsEveryQueuedJobToItsEndThroughTheHost) {
   }
   ASSERT_EQ(host.ended_.size(), 3u);
   EXPECT_FALSE(host.ended_["a"].cancelled);
-  EXPECT_EQ(FinalState(host.ended_["a"]), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(api::FinalState(host.ended_["a"]), v1::JOB_STATE_SUCCEEDED);
   ASSERT_EQ(host.ended_["a"].final_events.size(), 2u);  // the result, then the state
   EXPECT_TRUE(host.ended_["a"].final_events[0].has_result());
   // The same deterministic run: b's events are a's without the three stored ones.
@@ -195,7 +195,7 @@ TEST(LocalExecutor, RunsEveryQueuedJobToItsEndThroughTheHost) {
   for (size_t i = 0; i < b.size(); ++i) EXPECT_EQ(b[i].run_index(), a[i + 3].run_index());
   EXPECT_EQ(b.front().run_index(), 4u);
   EXPECT_TRUE(host.ended_["c"].cancelled);
-  EXPECT_EQ(FinalState(host.ended_["c"]), v1::JOB_STATE_CANCELLED);
+  EXPECT_EQ(api::FinalState(host.ended_["c"]), v1::JOB_STATE_CANCELLED);
   EXPECT_EQ(host.appended_["c"].size(), 1u);  // its first report, then nothing
 }
 

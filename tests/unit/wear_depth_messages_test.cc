@@ -26,11 +26,23 @@ simulation::CaseResult Depths() {
   return r;
 }
 
+// One wheel's elements and one law's depths along them, joined from the messages.
+std::vector<double> Joined(const std::vector<wheelwear::v1::WearDepth>& messages, int wheel,
+                           int law) {
+  std::vector<double> out;
+  for (const auto& d : messages) {
+    if (static_cast<int>(d.wheel()) != wheel + 1) continue;
+    const auto& values = law < 0 ? d.y_m() : d.laws(law).depth_mm_per_10000km();
+    out.insert(out.end(), values.begin(), values.end());
+  }
+  return out;
+}
+
 TEST(WearDepthMessages, StretchesWithinTheBudgetJoinToTheRunsDepths) {
   const simulation::CaseResult r = Depths();
   for (size_t budget : {4u, 9u, 13u, 4096u}) {
     const std::vector<wheelwear::v1::WearDepth> messages = ToWearDepth(r, budget);
-    simulation::CaseResult back;
+    std::vector<wheelwear::v1::WearDepth> back;
     for (const auto& d : messages) {
       const size_t values = static_cast<size_t>(d.y_m_size()) * (1 + wear::kWearLawCount);
       // Four values per element: a budget below that still sends one element a message.
@@ -38,14 +50,12 @@ TEST(WearDepthMessages, StretchesWithinTheBudgetJoinToTheRunsDepths) {
       ASSERT_EQ(AddWearDepth(d, &back), std::nullopt) << budget;
     }
     for (int w = 0; w < 4; ++w) {
-      EXPECT_EQ(back.wheels[w].wear_grid_y_m, r.wheels[w].wear_grid_y_m) << w;
+      EXPECT_EQ(Joined(back, w, -1), r.wheels[w].wear_grid_y_m) << w;
       for (int k = 0; k < 2; ++k) {
-        EXPECT_EQ(back.wheels[w].laws[k].depth_mm_per_10000km,
-                  r.wheels[w].laws[k].depth_mm_per_10000km);
+        EXPECT_EQ(Joined(back, w, k), r.wheels[w].laws[k].depth_mm_per_10000km);
       }
       // The law without depths reads as zero along the grid.
-      EXPECT_EQ(back.wheels[w].laws[2].depth_mm_per_10000km,
-                std::vector<double>(r.wheels[w].wear_grid_y_m.size(), 0.0));
+      EXPECT_EQ(Joined(back, w, 2), std::vector<double>(r.wheels[w].wear_grid_y_m.size(), 0.0));
     }
   }
   // 13 values a message are 3 elements: LF's 7 in 3 messages, RF's 1 in 1, LR none, RR's 12 in 4.
@@ -55,7 +65,7 @@ TEST(WearDepthMessages, StretchesWithinTheBudgetJoinToTheRunsDepths) {
 TEST(WearDepthMessages, AMessageOutOfOrderOrShortOfALawIsRefusedNamingTheField) {
   const std::vector<wheelwear::v1::WearDepth> messages = ToWearDepth(Depths(), 8);
   ASSERT_GE(messages.size(), 2u);
-  simulation::CaseResult r;
+  std::vector<wheelwear::v1::WearDepth> r;
   auto skipped = AddWearDepth(messages[1], &r);
   ASSERT_TRUE(skipped.has_value());
   EXPECT_THAT(*skipped, HasSubstr("first_element: 2 does not follow the 0 elements"));
@@ -72,7 +82,7 @@ TEST(WearDepthMessages, AMessageOutOfOrderOrShortOfALawIsRefusedNamingTheField) 
   ASSERT_TRUE(error.has_value());
   EXPECT_THAT(*error, HasSubstr("wheel: must be LF, RF, LR or RR"));
   // Nothing refused was taken in.
-  EXPECT_TRUE(r.wheels[0].wear_grid_y_m.empty());
+  EXPECT_TRUE(r.empty());
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "server/job_runner.h"
+#include "api/engine.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,7 +9,9 @@
 #include "base/cores.h"
 #include "sim/simulation/life.h"
 
-namespace wheelwear::server {
+namespace wheelwear::api {
+
+namespace v1 = wheelwear::v1;
 
 namespace {
 
@@ -165,7 +167,7 @@ bool LifeCheckpointFromProto(const v1::LifeCheckpoint& p, const simulation::Case
     k.wear_factor = ps.wear_factor();
     k.runs = static_cast<int>(ps.runs());
     for (const v1::LifeCheckpoint::Step& x : ps.steps()) {
-      simulation::LifeStep& step = k.steps.emplace_back(api::LifeStepFromProto(x.step()));
+      simulation::LifeStep& step = k.steps.emplace_back(LifeStepFromProto(x.step()));
       step.distance_m = x.distance_m();
       if (x.profiles_size() == 0) continue;
       if (x.profiles_size() != 4) return false;
@@ -207,7 +209,7 @@ v1::EngineCheckpoint CheckpointToProto(const simulation::LifeCheckpoint& cp) {
     ps->set_runs(static_cast<std::uint32_t>(k.runs));
     for (const simulation::LifeStep& step : k.steps) {
       v1::LifeCheckpoint::Step* x = ps->add_steps();
-      *x->mutable_step() = api::ToLifeStep(step);
+      *x->mutable_step() = ToLifeStep(step);
       x->set_distance_m(step.distance_m);
       if (step.profiles[0].y_m.empty()) continue;
       for (const profile::Profile& q : step.profiles) {
@@ -281,7 +283,7 @@ void SendHistory(const simulation::CaseResult& r, const std::function<bool(v1::J
 
 // A wear run's depth along each wheel's profile, in stretches as small as the history's chunks.
 void SendWearDepth(const simulation::CaseResult& r, const std::function<bool(v1::JobEvent)>& sink) {
-  for (v1::WearDepth& d : api::ToWearDepth(r, kHistoryChunkValues)) {
+  for (v1::WearDepth& d : ToWearDepth(r, kHistoryChunkValues)) {
     v1::JobEvent e;
     *e.mutable_wear_depth() = std::move(d);
     sink(std::move(e));  // sent whole, as the history
@@ -372,7 +374,7 @@ JobRunOutcome RunLifeJob(const simulation::Case& c, const JobEventSink& run_sink
       engine);
   JobRunOutcome out;
   out.cancelled = stopped_by_sink || life.reason == "cancelled";
-  EndEvents(api::ToResult(life), &out);
+  EndEvents(ToResult(life), &out);
   return out;
 }
 
@@ -451,12 +453,20 @@ JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& run_sink,
     SendHistory(r, sink);
     if (!c.dynamics_only) SendWearDepth(r, sink);
   }
-  EndEvents(api::ToResult(r, !c.dynamics_only), &out);
+  EndEvents(ToResult(r, !c.dynamics_only), &out);
   return out;
+}
+
+Status RunSpec(const v1::JobSpec& spec, const ProfileLookup& lookup, const JobEventSink& sink,
+               JobRunOutcome* out) {
+  simulation::Case c;
+  if (auto e = ToCase(spec, lookup, &c)) return Status::InvalidArgument(*e);
+  *out = RunJob(c, sink);
+  return Status::Ok();
 }
 
 v1::JobState FinalState(const JobRunOutcome& outcome) {
   return outcome.final_events.back().state().state();
 }
 
-}  // namespace wheelwear::server
+}  // namespace wheelwear::api

@@ -1,7 +1,7 @@
 // One job's simulation as the API's events: progress (every 0.5 s of simulated time), each
 // profile snapshot, the decimated time history in chunks, then the result and the final state.
-// Shared by the daemon's local workers and by `wheelweard worker` (the Slurm executor), so a job
-// yields the same events and the same result whichever executor ran it.
+// Shared by the daemon's local workers, by `wheelweard worker` (the Slurm executor) and by
+// `wheelwear run`, so a job yields the same events and the same result wherever it ran.
 #pragma once
 
 #include <chrono>
@@ -10,11 +10,13 @@
 #include <variant>
 #include <vector>
 
+#include "api/jobspec.h"
+#include "base/status.h"
 #include "sim/simulation/life.h"
 #include "sim/simulation/simulation.h"
 #include "wheelwear/v1/job.pb.h"
 
-namespace wheelwear::server {
+namespace wheelwear::api {
 
 // The values of the time history per history event (and of the wear depth per wear-depth
 // event) at most: 32 KiB, within the smallest message limit a daemon may be given
@@ -53,6 +55,11 @@ std::function<bool()> CheckpointEvery(std::chrono::milliseconds interval,
 JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& sink,
                      const JobCheckpoints& checkpoints = {});
 
+// A spec run to its end in this process as a daemon's worker runs it (`wheelwear run`): validated
+// and resolved first (INVALID_ARGUMENT naming the field), then its events to `sink`.
+Status RunSpec(const wheelwear::v1::JobSpec& spec, const ProfileLookup& lookup,
+               const JobEventSink& sink, JobRunOutcome* out);
+
 // The engine's checkpoint as stored, and back (for the case it was taken of; false when it does
 // not fit that case).
 wheelwear::v1::EngineCheckpoint CheckpointToProto(const simulation::Checkpoint& cp);
@@ -66,4 +73,4 @@ std::string CheckpointPlace(const wheelwear::v1::EngineCheckpoint& proto);
 // The job state a final event list ends in.
 wheelwear::v1::JobState FinalState(const JobRunOutcome& outcome);
 
-}  // namespace wheelwear::server
+}  // namespace wheelwear::api
