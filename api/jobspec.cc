@@ -196,6 +196,17 @@ ProfileLookup BuiltinProfiles() {
       [](const std::string& name, profile::ProfileKind) { return profile::BuiltinProfile(name); };
 }
 
+ProfileLookup BuiltinsThen(ProfileFinder find) {
+  return [find = std::move(find)](const std::string& name,
+                                  profile::ProfileKind kind) -> std::optional<profile::Profile> {
+    if (auto p = profile::BuiltinProfile(name)) return p;
+    if (auto p = find(name, KindToProto(kind))) return ProfileFromProto(*p, kind);
+    return std::nullopt;
+  };
+}
+
+bool IsBuiltinProfile(const std::string& name) { return profile::BuiltinProfile(name).has_value(); }
+
 std::optional<std::string> ParseCaseJson(const std::string& json, wheelwear::v1::JobSpec* spec) {
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;

@@ -20,6 +20,12 @@ namespace wheelwear::api {
 using ProfileLookup =
     std::function<std::optional<profile::Profile>(const std::string& name, profile::ProfileKind)>;
 ProfileLookup BuiltinProfiles();
+// The built-ins, then what `find` gives for a name: a file beside a case, a profile stored in the
+// daemon (its points as they are, of the kind asked for).
+using ProfileFinder = std::function<std::optional<wheelwear::v1::Profile>(
+    const std::string& name, wheelwear::v1::ProfileKind kind)>;
+ProfileLookup BuiltinsThen(ProfileFinder find);
+bool IsBuiltinProfile(const std::string& name);
 
 // The case file: JSON in the protobuf mapping of wheelwear.v1.JobSpec (field names as in the
 // .proto, e.g. speed_m_per_s, or their lowerCamelCase). Unknown fields are errors.

@@ -1,5 +1,7 @@
 #include "api/outputs.h"
 
+#include <utility>
+
 #include "api/jobspec.h"
 #include "sim/geometry/wheelset_geometry.h"
 #include "sim/profile/measures.h"
@@ -54,6 +56,36 @@ Status DescribeCase(const v1::JobSpec& spec, const ProfileLookup& lookup, CaseFa
   const geometry::WheelsetGeometry g = simulation::NewWheelsetGeometry(c, 0, c.geometry);
   f.flange_contact_onset_m = g.CalcTable().flange_contact_onset_left_m().value_or(0.0);
   return Status::Ok();
+}
+
+Status WheelGauge::Make(const v1::JobSpec& spec, const ProfileLookup& lookup,
+                        std::unique_ptr<WheelGauge>* out) {
+  auto c = std::make_unique<simulation::Case>();
+  if (auto e = ToCase(spec, lookup, c.get())) return Status::InvalidArgument(*e);
+  out->reset(new WheelGauge(std::move(c)));
+  return Status::Ok();
+}
+
+WheelGauge::WheelGauge(std::unique_ptr<const simulation::Case> c) : case_(std::move(c)) {}
+WheelGauge::~WheelGauge() = default;
+
+bool WheelGauge::Measure(const v1::ProfileSnapshot& s, v1::WheelMeasures* out) const {
+  const int w = static_cast<int>(s.wheel()) - 1;
+  if (w < 0 || w > 3) return false;
+  profile::Profile p = simulation::NewWheel(*case_, w);
+  p.y_m.assign(s.y_m().begin(), s.y_m().end());
+  p.z_m.assign(s.z_m().begin(), s.z_m().end());
+  profile::WheelMeasures m;
+  if (simulation::MeasureWheel(*case_, w, p, &m)) return false;
+  MeasuresToProto(m, out);
+  return true;
+}
+
+std::optional<WheelGauge::Margin> WheelGauge::NearestLimit(const v1::WheelMeasures& m) const {
+  if (!case_->life) return std::nullopt;
+  const auto n = simulation::NearestLimit(case_->life->limits, MeasuresFromProto(m));
+  if (!n) return std::nullopt;
+  return Margin{n->measure, n->value_m, n->limit_m, n->margin_m};
 }
 
 std::string WearLawName(v1::WearLaw law) {

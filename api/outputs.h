@@ -5,6 +5,8 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -12,6 +14,10 @@
 #include "api/jobspec.h"
 #include "base/status.h"
 #include "wheelwear/v1/job.pb.h"
+
+namespace wheelwear::simulation {
+struct Case;
+}
 
 namespace wheelwear::api {
 
@@ -55,6 +61,31 @@ struct CaseFacts {
 // The spec validated and resolved (errors name the field, as ToCase's).
 Status DescribeCase(const wheelwear::v1::JobSpec& spec, const ProfileLookup& lookup,
                     CaseFacts* out);
+
+// A case's wheels measured as the case gauges them (each against its own new profile, with the
+// case's measure settings) and against its life's limits: `watch` and `history --measures`.
+class WheelGauge {
+ public:
+  // The spec validated and resolved (errors name the field, as ToCase's).
+  static Status Make(const wheelwear::v1::JobSpec& spec, const ProfileLookup& lookup,
+                     std::unique_ptr<WheelGauge>* out);
+  ~WheelGauge();
+
+  // A snapshot's profile measured; false where it cannot be (a profile worn past its gauge
+  // points).
+  bool Measure(const wheelwear::v1::ProfileSnapshot& s, wheelwear::v1::WheelMeasures* out) const;
+
+  // The measure nearest its life limit, as a distance to it; none when the case sets no limits.
+  struct Margin {
+    std::string measure;  // "sh", "sd", ...
+    double value_m = 0, limit_m = 0, margin_m = 0;
+  };
+  std::optional<Margin> NearestLimit(const wheelwear::v1::WheelMeasures& m) const;
+
+ private:
+  explicit WheelGauge(std::unique_ptr<const simulation::Case> c);
+  std::unique_ptr<const simulation::Case> case_;
+};
 
 // A wear law's name in the outputs: "work", "archard", "usfd".
 std::string WearLawName(wheelwear::v1::WearLaw law);

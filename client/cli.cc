@@ -35,17 +35,20 @@ void InlineCaseFiles(const std::string& case_file, const std::filesystem::path& 
   }
 }
 
-api::ProfileLookup LocalProfiles(const std::filesystem::path& case_dir) {
+api::ProfileFinder LocalProfileFiles(const std::filesystem::path& case_dir) {
   return [case_dir](const std::string& name,
-                    profile::ProfileKind kind) -> std::optional<profile::Profile> {
-    if (auto p = api::BuiltinProfiles()(name, kind)) return p;
+                    wheelwear::v1::ProfileKind kind) -> std::optional<wheelwear::v1::Profile> {
     std::filesystem::path file(name);
     if (file.is_relative()) file = case_dir / file;
     if (!std::filesystem::is_regular_file(file)) return std::nullopt;
     wheelwear::v1::Profile read;
-    ThrowUnlessOk(api::ReadProfileFile(file.string(), api::KindToProto(kind), name, &read));
-    return api::ProfileFromProto(read, kind);
+    ThrowUnlessOk(api::ReadProfileFile(file.string(), kind, name, &read));
+    return read;
   };
+}
+
+api::ProfileLookup LocalProfiles(const std::filesystem::path& case_dir) {
+  return api::BuiltinsThen(LocalProfileFiles(case_dir));
 }
 
 const std::string& WheelsetOptions::Wheel(bool left) const {

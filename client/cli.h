@@ -48,8 +48,9 @@ void ThrowUnlessOk(const wheelwear::Status& status);
 // The whole file, or CommandError{kExitUsage, "cannot read PATH"}.
 std::string ReadFileOrThrow(const std::string& path);
 
-// Profiles of a local case: built-in names first, then profile files of any format (relative to
-// the case file's folder).
+// Profile files of any format beside a local case (names relative to the case file's folder);
+// and the case's profiles: built-in names first, then those files.
+api::ProfileFinder LocalProfileFiles(const std::filesystem::path& case_dir);
 api::ProfileLookup LocalProfiles(const std::filesystem::path& case_dir);
 
 // A case's route file (route.file, relative to the case file's folder) read into the spec;

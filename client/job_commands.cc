@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <thread>
 
@@ -14,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/jobspec.h"
+#include "api/outputs.h"
 #include "api/profiles.h"
 #include "client/call.h"
 #include "client/cli.h"
@@ -21,10 +23,6 @@
 #include "client/run_outputs.h"
 #include "client/summary.h"
 #include "client/svg_plot.h"
-#include "sim/profile/builtin.h"
-#include "sim/profile/measures.h"
-#include "sim/simulation/life.h"
-#include "sim/vehicle/half_car.h"
 #include "wheelwear/v1/service.grpc.pb.h"
 
 namespace wheelwear::client {
@@ -35,11 +33,12 @@ namespace v1 = wheelwear::v1;
 // The profiles named by files next to the case (not built-ins) travel inline: the daemon cannot
 // read the client's files.
 void InlineLocalProfiles(const std::filesystem::path& case_dir, v1::JobSpec* spec) {
+  const api::ProfileFinder files = LocalProfileFiles(case_dir);
   for (const api::MutableSpecProfile& s : api::SpecProfiles(spec)) {
     v1::ProfileRef* ref = s.ref;
-    if (ref->ref_case() != v1::ProfileRef::kName || profile::BuiltinProfile(ref->name())) continue;
-    if (auto p = LocalProfiles(case_dir)(ref->name(), s.kind)) {
-      *ref->mutable_inline_() = api::ProfileToProto(*p);
+    if (ref->ref_case() != v1::ProfileRef::kName || api::IsBuiltinProfile(ref->name())) continue;
+    if (auto p = files(ref->name(), api::KindToProto(s.kind))) {
+      *ref->mutable_inline_() = std::move(*p);
     }  // else perhaps stored on the server
   }
 }
@@ -74,15 +73,16 @@ nlohmann::json ResultJson(const v1::Result& r) {
 
 // Profiles a stored job names, from the server (built-ins locally).
 api::ProfileLookup ServerProfiles(const Call& call) {
-  return [&call](const std::string& name,
-                 profile::ProfileKind kind) -> std::optional<profile::Profile> {
-    if (auto p = profile::BuiltinProfile(name)) return p;
-    v1::GetProfileRequest request;
-    request.set_name(name);
-    v1::Profile stored;
-    if (!call.Try(&v1::Wheelwear::Stub::GetProfile, request, &stored).ok()) return std::nullopt;
-    return api::ProfileFromProto(stored, kind);
-  };
+  return api::BuiltinsThen(
+      [&call](const std::string& name, v1::ProfileKind) -> std::optional<v1::Profile> {
+        v1::GetProfileRequest request;
+        request.set_name(name);
+        v1::Profile stored;
+        if (!call.Try(&v1::Wheelwear::Stub::GetProfile, request, &stored).ok()) {
+          return std::nullopt;
+        }
+        return stored;
+      });
 }
 
 v1::Job GetJob(const Call& call, const std::string& id) {
@@ -91,13 +91,14 @@ v1::Job GetJob(const Call& call, const std::string& id) {
   return call.Unary(&v1::Wheelwear::Stub::GetJob, request);
 }
 
-// A stored job's case, its defaults resolved (summary.json needs it).
-simulation::Case JobCase(const Call& call, const v1::Job& job) {
-  simulation::Case c;
-  if (auto error = api::ToCase(job.spec(), ServerProfiles(call), &c)) {
-    throw CommandError{kExitUnreachable, "job " + job.job_id() + ": " + *error};
+// A stored job's wheels measured as its case gauges them.
+std::unique_ptr<api::WheelGauge> JobGauge(const Call& call, const v1::Job& job) {
+  std::unique_ptr<api::WheelGauge> gauge;
+  if (wheelwear::Status s = api::WheelGauge::Make(job.spec(), ServerProfiles(call), &gauge);
+      !s.ok()) {
+    throw CommandError{kExitUnreachable, "job " + job.job_id() + ": " + s.message()};
   }
-  return c;
+  return gauge;
 }
 
 // A wheel's stored profiles, streamed in chunks (any size; GetWearHistory is one message).
@@ -203,20 +204,15 @@ int ExitCodeOf(v1::JobState state) {
 // the four of a step are in, the measure nearest its limit.
 class LifeSteps {
  public:
-  explicit LifeSteps(simulation::Case c) : c_(std::move(c)) {}
+  explicit LifeSteps(std::unique_ptr<api::WheelGauge> gauge) : gauge_(std::move(gauge)) {}
 
   // The line to print after this snapshot, or "".
   std::string Add(const v1::ProfileSnapshot& s) {
     const int w = static_cast<int>(s.wheel()) - 1;
     if (w < 0 || w > 3) return "";
-    profile::Profile p = simulation::NewWheel(c_, w);
-    p.y_m.assign(s.y_m().begin(), s.y_m().end());
-    p.z_m.assign(s.z_m().begin(), s.z_m().end());
-    profile::WheelMeasures m;
+    v1::WheelMeasures m;
     margins_[w].reset();
-    if (!simulation::MeasureWheel(c_, w, p, &m)) {
-      margins_[w] = simulation::NearestLimit(c_.life->limits, m);
-    }
+    if (gauge_->Measure(s, &m)) margins_[w] = gauge_->NearestLimit(m);
     if (w != 3) return "";
     int nearest = -1;
     for (int k = 0; k < 4; ++k) {
@@ -228,18 +224,18 @@ class LifeSteps {
     if (nearest < 0) {
       std::snprintf(line, sizeof line, "step %u at %.0f km", s.sequence(), s.distance_m() / 1e3);
     } else {
-      const simulation::LimitMargin& n = *margins_[nearest];
+      const api::WheelGauge::Margin& n = *margins_[nearest];
       std::snprintf(line, sizeof line,
                     "step %u at %.0f km: nearest limit %s %s %.2f mm (limit %.2f mm)", s.sequence(),
-                    s.distance_m() / 1e3, vehicle::WheelName(nearest), n.measure.c_str(),
-                    n.value_m * 1e3, n.limit_m * 1e3);
+                    s.distance_m() / 1e3, WheelName(static_cast<v1::Wheel>(nearest + 1)),
+                    n.measure.c_str(), n.value_m * 1e3, n.limit_m * 1e3);
     }
     return line;
   }
 
  private:
-  simulation::Case c_;
-  std::optional<simulation::LimitMargin> margins_[4];
+  std::unique_ptr<api::WheelGauge> gauge_;
+  std::optional<api::WheelGauge::Margin> margins_[4];
 };
 
 v1::JobState Watch(const GlobalOptions& global, const std::string& job_id, bool json) {
@@ -247,7 +243,7 @@ v1::JobState Watch(const GlobalOptions& global, const std::string& job_id, bool 
   std::optional<LifeSteps> life;
   if (!json) {
     const v1::Job job = GetJob(call, job_id);
-    if (job.spec().has_life()) life.emplace(JobCase(call, job));
+    if (job.spec().has_life()) life.emplace(JobGauge(call, job));
   }
   std::uint64_t after = 0;
   v1::JobState final_state = v1::JOB_STATE_UNSPECIFIED;
@@ -410,11 +406,12 @@ struct HistoryOptions {
 // life job's mileage.
 void PrintMeasures(const Call& call, const HistoryOptions& o) {
   const v1::Job job = GetJob(call, o.job_id);
-  const simulation::Case c = JobCase(call, job);
+  const std::unique_ptr<api::WheelGauge> gauge = JobGauge(call, job);
+  const std::span<const char* const> keys = api::MeasureKeys();
   nlohmann::json all = nlohmann::json::array();
   if (o.format == "csv") {
     std::printf("wheel,sequence,distance_m,wear_volume_m3");
-    for (const char* key : profile::kMeasureKeys) std::printf(",%s", key);
+    for (const char* key : keys) std::printf(",%s", key);
     std::printf("\n");
   }
   for (const char* name : {"LF", "RF", "LR", "RR"}) {
@@ -425,27 +422,22 @@ void PrintMeasures(const Call& call, const HistoryOptions& o) {
     v1::Wheel_Parse(std::string("WHEEL_") + name, &wheel);
     request.set_wheel(wheel);
     const v1::WearHistory history = ReadWearHistory(call, request);
-    const int w = static_cast<int>(wheel) - 1;
     for (const auto& x : history.snapshots()) {
-      profile::Profile p = simulation::NewWheel(c, w);
-      p.y_m.assign(x.y_m().begin(), x.y_m().end());
-      p.z_m.assign(x.z_m().begin(), x.z_m().end());
-      profile::WheelMeasures m;
-      const bool ok = !simulation::MeasureWheel(c, w, p, &m);
+      v1::WheelMeasures m;
+      const bool ok = gauge->Measure(x, &m);
+      const std::vector<double> values = ok ? api::MeasureValues(m) : std::vector<double>();
       if (o.format == "json") {
         nlohmann::json row = {{"wheel", name},
                               {"sequence", x.sequence()},
                               {"distance_m", x.distance_m()},
                               {"wear_volume_m3", x.wear_volume_m3()}};
-        for (int k = 0; ok && k < profile::kMeasureCount; ++k) {
-          row[profile::kMeasureKeys[k]] = m.*profile::kMeasureFields[k];
-        }
+        for (size_t k = 0; k < values.size(); ++k) row[keys[k]] = values[k];
         all.push_back(row);
       } else {
         std::printf("%s,%u,%.9g,%.9g", name, x.sequence(), x.distance_m(), x.wear_volume_m3());
-        for (const auto f : profile::kMeasureFields) {
+        for (size_t k = 0; k < keys.size(); ++k) {
           if (ok) {
-            std::printf(",%.9g", m.*f);
+            std::printf(",%.9g", values[k]);
           } else {
             std::printf(",");
           }
