@@ -4,9 +4,13 @@
 set(bad "")
 set(include "^[ \t]*#[ \t]*include[ \t]*[<\"]")
 
-# Every file under `folder` including a header that matches `forbidden` is a violation.
+# Every file under `folder` including a header that matches `forbidden` is a violation, except
+# the files named after it (relative to the folder).
 function(forbid folder forbidden)
   file(GLOB_RECURSE files ${ROOT}/${folder}/*.h ${ROOT}/${folder}/*.cc)
+  foreach(allowed ${ARGN})
+    list(REMOVE_ITEM files ${ROOT}/${folder}/${allowed})
+  endforeach()
   foreach(f ${files})
     file(STRINGS ${f} lines REGEX "${include}(${forbidden})")
     if(lines)
@@ -28,6 +32,9 @@ forbid(storage "grpc|grpcpp|server/|client/")
 # The daemon and the CLI are siblings; the CLI reaches storage only through the daemon.
 forbid(server "client/")
 forbid(client "server/|storage/")
+# The CLI reaches the physics through api/ (issue 20); the geometry and profile commands are the
+# last that do not yet.
+forbid(client "sim/" geometry_commands.cc)
 # The fuzz targets reach the parsers where the daemon and the CLI reach them, not through the CLI.
 forbid(fuzz "client/")
 
