@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "sim/contact/evaluate.h"
@@ -163,6 +164,29 @@ void ToProto(const geometry::SideContact& s, v1::ContactPoint* p) {
   p->set_tape_line_distance_m(s.main.tape_line_distance_m);
   p->set_flange_contact(s.main.flange_contact);
   p->set_two_point(s.two_point);
+  if (s.two_point) {
+    const geometry::ContactPoint& o = s.others[0];
+    v1::SecondContact* second = p->mutable_second();
+    second->set_rolling_radius_m(o.rolling_radius_m);
+    second->set_contact_angle_rad(o.contact_angle_rad);
+    second->set_wheel_y_m(o.wheel_y_m);
+    second->set_rail_y_m(o.rail_y_m);
+    second->set_gap_m(o.gap_m);
+  }
+}
+
+// The finite ones of the equivalent conicities at `amplitudes` of the rolling radius difference
+// `dr` at the shifts `ys`.
+void AddConicity(const std::vector<double>& ys, const std::vector<double>& dr,
+                 const std::vector<double>& amplitudes,
+                 google::protobuf::RepeatedPtrField<v1::ConicityPoint>* out) {
+  const auto conicity = geometry::EquivalentConicity(ys, dr, amplitudes);
+  for (size_t i = 0; i < amplitudes.size(); ++i) {
+    if (!std::isfinite(conicity[i])) continue;
+    auto* c = out->Add();
+    c->set_amplitude_m(amplitudes[i]);
+    c->set_conicity(conicity[i]);
+  }
 }
 
 }  // namespace
@@ -171,7 +195,8 @@ Status ComputeContactGeometry(const v1::ComputeContactGeometryRequest& request,
                               const ProfileLookup& lookup,
                               v1::ComputeContactGeometryResponse* response) {
   geometry::TrackSetup track;
-  if (auto e = ToTrackSetup(request.track(), &track)) return Status::InvalidArgument(*e);
+  if (auto e = ToTrackSetup(request.track(), "track", &track)) return Status::InvalidArgument(*e);
+  const double nominal_radius_m = track.left_nominal_radius_m;  // before the wheels' own
   geometry::GeometryOptions options;
   options.max_shift_m = request.max_shift_m() != 0 ? request.max_shift_m() : 0.015;
   options.shift_step_m = request.shift_step_m() != 0 ? request.shift_step_m() : 1e-4;
@@ -183,6 +208,25 @@ Status ComputeContactGeometry(const v1::ComputeContactGeometryRequest& request,
       options.max_shift_m / options.shift_step_m > 20000) {
     return Status::InvalidArgument(
         "shift_step_m: must be in [1e-6 m, max_shift_m], at most 20000 shifts a side");
+  }
+  if (request.has_smoothing_wavelength_m()) {
+    const double w = request.smoothing_wavelength_m();
+    if (!(w >= 0 && w <= 0.05)) {
+      return Status::FromFieldError(
+          FieldError("smoothing_wavelength_m", "must be in [0, 0.05] m", w));
+    }
+    options.smoothing.cutoff_wavelength_m = w;
+  }
+  for (auto [field, radius, own] :
+       {std::tuple{"left_nominal_radius_m", request.left_nominal_radius_m(),
+                   &track.left_nominal_radius_m},
+        std::tuple{"right_nominal_radius_m", request.right_nominal_radius_m(),
+                   &track.right_nominal_radius_m}}) {
+    if (radius == 0) continue;
+    if (!(radius > 0.2 && radius < 1.0)) {
+      return Status::FromFieldError(FieldError(field, "must be in (0.2, 1) m", radius));
+    }
+    *own = radius;
   }
   std::array<profile::Profile, 4> p;
   if (auto e = ResolveWheelsetProfiles(request.left_wheel(), request.right_wheel(),
@@ -208,15 +252,23 @@ Status ComputeContactGeometry(const v1::ComputeContactGeometryRequest& request,
       table.flange_contact_onset_left_m().value_or(std::nan("")));
   response->set_flange_contact_onset_right_m(
       table.flange_contact_onset_right_m().value_or(std::nan("")));
-  const auto amplitudes = geometry::ConicityAmplitudes(options.max_shift_m);
-  const auto conicity = geometry::EquivalentConicity(ys, dr, amplitudes);
-  for (size_t i = 0; i < amplitudes.size(); ++i) {
-    if (!std::isfinite(conicity[i])) continue;
-    auto* c = response->add_equivalent_conicity();
-    c->set_amplitude_m(amplitudes[i]);
-    c->set_conicity(conicity[i]);
-  }
+  AddConicity(ys, dr, geometry::ConicityAmplitudes(options.max_shift_m),
+              response->mutable_equivalent_conicity());
+  v1::TrackGeometry* used = response->mutable_track();
+  used->set_rail_cant_rad(track.rail_cant_rad);
+  used->set_rail_gauge_m(track.rail_gauge_m);
+  used->set_wheelset_gauge_m(track.flange_back_distance_m);
+  used->set_nominal_rolling_radius_m(nominal_radius_m);
+  used->set_gauge_depth_m(track.gauge_depth_m);
   return Status::Ok();
+}
+
+std::vector<v1::ConicityPoint> EquivalentConicity(const std::vector<double>& y_m,
+                                                  const std::vector<double>& delta_r_m,
+                                                  double max_amplitude_m) {
+  google::protobuf::RepeatedPtrField<v1::ConicityPoint> points;
+  AddConicity(y_m, delta_r_m, geometry::ConicityAmplitudes(max_amplitude_m), &points);
+  return {points.begin(), points.end()};
 }
 
 }  // namespace wheelwear::api

@@ -4,6 +4,8 @@
 // RPCs, so that both answer alike.
 #pragma once
 
+#include <vector>
+
 #include "api/jobspec.h"
 #include "base/status.h"
 #include "wheelwear/v1/contact.pb.h"
@@ -23,6 +25,12 @@ Status EvaluateContact(const wheelwear::v1::EvaluateContactRequest& request,
 Status ComputeContactGeometry(const wheelwear::v1::ComputeContactGeometryRequest& request,
                               const ProfileLookup& lookup,
                               wheelwear::v1::ComputeContactGeometryResponse* response);
+
+// EN 15302's equivalent conicity of a rolling radius difference function (delta_r_m at the
+// equally spaced shifts y_m) at the standard amplitudes up to `max_amplitude_m`, where defined.
+std::vector<wheelwear::v1::ConicityPoint> EquivalentConicity(const std::vector<double>& y_m,
+                                                             const std::vector<double>& delta_r_m,
+                                                             double max_amplitude_m);
 
 // "fastsim-exact" or "fastsim", as the outputs name a creep-force model (unspecified: the
 // default, the exact theory's).

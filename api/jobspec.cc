@@ -152,7 +152,7 @@ std::optional<std::string> ResolveWheelsetProfiles(const wheelwear::v1::ProfileR
 }
 
 std::optional<std::string> ToTrackSetup(const wheelwear::v1::TrackGeometry& g,
-                                        geometry::TrackSetup* track) {
+                                        const std::string& field, geometry::TrackSetup* track) {
   geometry::TrackSetup t = *track;
   if (g.has_rail_cant_rad()) t.rail_cant_rad = g.rail_cant_rad();
   t.rail_gauge_m = Or(g.rail_gauge_m(), t.rail_gauge_m);
@@ -161,20 +161,20 @@ std::optional<std::string> ToTrackSetup(const wheelwear::v1::TrackGeometry& g,
   const double r0 = Or(g.nominal_rolling_radius_m(), t.left_nominal_radius_m);
   t.left_nominal_radius_m = t.right_nominal_radius_m = r0;
   if (!(std::abs(t.rail_cant_rad) < 0.2)) {
-    return FieldError("track_geometry.rail_cant_rad", "must be within +/-0.2 rad", t.rail_cant_rad);
+    return FieldError(field + ".rail_cant_rad", "must be within +/-0.2 rad", t.rail_cant_rad);
   }
   if (!(t.rail_gauge_m > 0.5 && t.rail_gauge_m < 2.0)) {
-    return FieldError("track_geometry.rail_gauge_m", "must be in (0.5, 2) m", t.rail_gauge_m);
+    return FieldError(field + ".rail_gauge_m", "must be in (0.5, 2) m", t.rail_gauge_m);
   }
   if (!(t.flange_back_distance_m > 0.4 && t.flange_back_distance_m < t.rail_gauge_m)) {
-    return FieldError("track_geometry.wheelset_gauge_m",
-                      "must be positive and below the rail gauge", t.flange_back_distance_m);
+    return FieldError(field + ".wheelset_gauge_m", "must be positive and below the rail gauge",
+                      t.flange_back_distance_m);
   }
   if (!(r0 > 0.2 && r0 < 1.0)) {
-    return FieldError("track_geometry.nominal_rolling_radius_m", "must be in (0.2, 1) m", r0);
+    return FieldError(field + ".nominal_rolling_radius_m", "must be in (0.2, 1) m", r0);
   }
   if (!(t.gauge_depth_m >= 0 && t.gauge_depth_m < 0.05)) {
-    return FieldError("track_geometry.gauge_depth_m", "must be in [0, 0.05) m", t.gauge_depth_m);
+    return FieldError(field + ".gauge_depth_m", "must be in [0, 0.05) m", t.gauge_depth_m);
   }
 
   *track = t;
@@ -511,7 +511,7 @@ std::optional<std::string> ToCase(const wheelwear::v1::JobSpec& spec, const Prof
           c.measured.distance_m.back());
     }
   }
-  if (auto e = ToTrackSetup(spec.track_geometry(), &c.track)) return e;
+  if (auto e = ToTrackSetup(spec.track_geometry(), "track_geometry", &c.track)) return e;
   // A measured gauge within the FRA track safety standards' limits for any class (49 CFR
   // 213.53: at least 4 ft 8 in, at most 4 ft 10 in), taken about the case's gauge.
   for (size_t i = 0; i < c.measured.gauge_m.size(); ++i) {

@@ -69,9 +69,9 @@ std::optional<std::string> ResolveWheelsetProfiles(const wheelwear::v1::ProfileR
 wheelwear::v1::TrackGeometry EuropeanTrackGeometry();
 
 // The track of `g` over the defaults in `track` (unset fields keep them), validated; errors
-// name "track_geometry.<field>".
+// name "`field`.<its field>" (a case's track_geometry, a request's track).
 std::optional<std::string> ToTrackSetup(const wheelwear::v1::TrackGeometry& g,
-                                        geometry::TrackSetup* track);
+                                        const std::string& field, geometry::TrackSetup* track);
 
 // The files a case names beside it read into its spec, so that the spec carries them itself:
 // its route file (route.file, into its segments) and its measured track (track.measured.file,

@@ -299,9 +299,7 @@ std::optional<std::string> Evaluate(const v1::EvaluateWheelsetContactRequest& r,
                                     const ProfileLookup& lookup,
                                     v1::EvaluateWheelsetContactResponse* response) {
   geometry::TrackSetup track;
-  if (auto e = ToTrackSetup(r.track(), &track)) {
-    return "track." + e->substr(e->find('.') + 1);  // the request's field is `track`
-  }
+  if (auto e = ToTrackSetup(r.track(), "track", &track)) return e;
   Material m{.youngs_pa = 0,  // from G and nu, below: one steel for both bodies
              .poisson = r.has_poisson_ratio() ? r.poisson_ratio() : constants::kSteelPoissonRatio,
              .shear_pa =

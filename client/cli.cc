@@ -1,6 +1,8 @@
 #include "client/cli.h"
 
 #include <algorithm>
+#include <tuple>
+#include <utility>
 
 #include "api/profiles.h"
 #include "base/read_file.h"
@@ -59,6 +61,64 @@ const std::string& WheelsetOptions::Wheel(bool left) const {
 const std::string& WheelsetOptions::Rail(bool left) const {
   const std::string& own = left ? left_rail : right_rail;
   return own.empty() ? rail : own;
+}
+
+wheelwear::v1::TrackGeometry WheelsetOptions::Track() const {
+  wheelwear::v1::TrackGeometry t;
+  if (setup == "en") t = api::EuropeanTrackGeometry();
+  if (cant_rad) t.set_rail_cant_rad(*cant_rad);
+  if (gauge_m) t.set_rail_gauge_m(*gauge_m);
+  if (gauge_depth_m) t.set_gauge_depth_m(*gauge_depth_m);
+  if (flange_back_m) t.set_wheelset_gauge_m(*flange_back_m);
+  if (radius_m) t.set_nominal_rolling_radius_m(*radius_m);
+  return t;
+}
+
+void WheelsetOptions::SetProfiles(bool local, wheelwear::v1::ProfileRef* left_wheel_ref,
+                                  wheelwear::v1::ProfileRef* right_wheel_ref,
+                                  wheelwear::v1::ProfileRef* left_rail_ref,
+                                  wheelwear::v1::ProfileRef* right_rail_ref) const {
+  using wheelwear::v1::PROFILE_KIND_RAIL;
+  using wheelwear::v1::PROFILE_KIND_WHEEL;
+  const std::tuple<const std::string&, wheelwear::v1::ProfileKind, wheelwear::v1::ProfileRef*,
+                   const char*>
+      sides[] = {{Wheel(true), PROFILE_KIND_WHEEL, left_wheel_ref, "left_wheel"},
+                 {Wheel(false), PROFILE_KIND_WHEEL, right_wheel_ref, "right_wheel"},
+                 {Rail(true), PROFILE_KIND_RAIL, left_rail_ref, "left_rail"},
+                 {Rail(false), PROFILE_KIND_RAIL, right_rail_ref, "right_rail"}};
+  for (const auto& [arg, kind, ref, field] : sides) {
+    try {
+      ThrowUnlessOk(api::ProfileRefOf(arg, kind, ref));
+    } catch (CommandError& e) {
+      e.message = std::string(field) + ": " + e.message;
+      throw;
+    }
+    if (local && ref->has_name() && !api::IsBuiltinProfile(arg)) {
+      throw CommandError{kExitUsage, std::string(field) + ": no built-in profile or file named '" +
+                                         arg + "' (see wheelwear profiles builtin)"};
+    }
+  }
+}
+
+std::string WheelsetOptions::InOptionWords(const std::string& message) const {
+  const std::pair<const char*, std::string> options[] = {
+      {"left_wheel", left_wheel.empty() ? "--wheel" : "--left-wheel"},
+      {"right_wheel", right_wheel.empty() ? "--wheel" : "--right-wheel"},
+      {"left_rail", left_rail.empty() ? "--rail" : "--left-rail"},
+      {"right_rail", right_rail.empty() ? "--rail" : "--right-rail"},
+      {"track.rail_cant_rad", "--cant-rad"},
+      {"track.rail_gauge_m", "--rail-gauge-m"},
+      {"track.gauge_depth_m", "--gauge-depth-m"},
+      {"track.wheelset_gauge_m", "--flange-back-distance-m"},
+      {"track.nominal_rolling_radius_m", "--nominal-radius-m"}};
+  const size_t colon = message.find(": ");
+  if (colon == std::string::npos) return message;
+  std::string field = message.substr(0, colon);
+  if (field.ends_with(".name")) field.resize(field.size() - 5);
+  for (const auto& [from, to] : options) {
+    if (field == from) return to + message.substr(colon);
+  }
+  return message;
 }
 
 void AddWheelsetOptions(CLI::App* command, WheelsetOptions* o) {

@@ -69,6 +69,18 @@ struct WheelsetOptions {
   // Each side's profile argument: its own, or the one for both sides.
   const std::string& Wheel(bool left) const;
   const std::string& Rail(bool left) const;
+  // The track as the API takes it: the set-up with the overrides given.
+  wheelwear::v1::TrackGeometry Track() const;
+  // The four profiles as a request carries them (left and right wheel, left and right rail):
+  // built-ins by name, files inline, other names as stored names (api::ProfileRefOf).
+  // In process (`local`), a name that is neither a built-in nor a file is refused here. Errors
+  // name the request's field (left_wheel, ...): see InOptionWords.
+  void SetProfiles(bool local, wheelwear::v1::ProfileRef* left_wheel,
+                   wheelwear::v1::ProfileRef* right_wheel, wheelwear::v1::ProfileRef* left_rail,
+                   wheelwear::v1::ProfileRef* right_rail) const;
+  // A request's error in the command's words: a leading field path that one of these options
+  // sets ("left_wheel.name: ...", "track.rail_gauge_m: ...") named as the option.
+  std::string InOptionWords(const std::string& message) const;
 };
 void AddWheelsetOptions(CLI::App* command, WheelsetOptions* o);
 
@@ -78,7 +90,7 @@ std::string ProgressBar(double fraction, int width = 30);
 void RegisterServerCommands(CLI::App& app, const GlobalOptions& global);
 void RegisterContactCommand(CLI::App& app, const GlobalOptions& global);
 void RegisterWheelsetContactCommand(CLI::App& app, const GlobalOptions& global);
-void RegisterGeometryCommands(CLI::App& app);
+void RegisterGeometryCommands(CLI::App& app, const GlobalOptions& global);
 void RegisterRunCommand(CLI::App& app);
 void RegisterJobCommands(CLI::App& app, const GlobalOptions& global);
 void RegisterSweepCommands(CLI::App& app, const GlobalOptions& global);

@@ -9,40 +9,34 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/contact.h"
 #include "api/profiles.h"
+#include "client/call.h"
 #include "client/cli.h"
 #include "client/svg_plot.h"
-#include "sim/core/units.h"
-#include "sim/geometry/wheelset_geometry.h"
-#include "sim/profile/builtin.h"
-#include "sim/profile/formats.h"
-#include "sim/profile/measures.h"
 
 namespace wheelwear::client {
 namespace {
 
+namespace v1 = wheelwear::v1;
 using nlohmann::json;
 
-}  // namespace
-
-// A built-in name or a file in the text format.
-profile::Profile LoadProfile(const std::string& name_or_file, profile::ProfileKind kind,
-                             const std::string& what) {
-  if (auto p = profile::BuiltinProfile(name_or_file)) {
-    if (p->kind != kind) {
+// A built-in name or a profile file of any format, of `kind`; errors name the option `what`.
+v1::Profile LoadProfile(const std::string& name_or_file, v1::ProfileKind kind,
+                        const std::string& what) {
+  v1::Profile p;
+  if (api::BuiltinProfile(name_or_file, &p)) {
+    if (p.kind() != kind) {
       throw CommandError{kExitUsage, what + ": " + name_or_file + " is a " +
-                                         profile::KindName(p->kind) + " profile, not a " +
-                                         profile::KindName(kind)};
+                                         api::KindName(p.kind()) + " profile, not a " +
+                                         api::KindName(kind)};
     }
-    return *p;
+    return p;
   }
-  wheelwear::v1::Profile read;
-  const Status s = api::ReadProfileFile(name_or_file, api::KindToProto(kind), name_or_file, &read);
+  const Status s = api::ReadProfileFile(name_or_file, kind, name_or_file, &p);
   if (!s.ok()) throw CommandError{kExitUsage, what + ": " + s.message()};
-  return api::ProfileFromProto(read, kind);
+  return p;
 }
-
-namespace {
 
 struct GeometryOptionsCli : WheelsetOptions {
   std::optional<double> left_radius_m, right_radius_m;
@@ -54,70 +48,35 @@ struct GeometryOptionsCli : WheelsetOptions {
   std::string plot;
 };
 
-geometry::TrackSetup Setup(const GeometryOptionsCli& o) {
-  // The thesis' US set-up, or EN 15302's European one.
-  geometry::TrackSetup t =
-      o.setup == "en" ? geometry::EuropeanTrackSetup() : geometry::TrackSetup{};
-  if (o.cant_rad) t.rail_cant_rad = *o.cant_rad;
-  if (o.gauge_m) t.rail_gauge_m = *o.gauge_m;
-  if (o.gauge_depth_m) t.gauge_depth_m = *o.gauge_depth_m;
-  if (o.flange_back_m) t.flange_back_distance_m = *o.flange_back_m;
-  if (o.radius_m) t.left_nominal_radius_m = t.right_nominal_radius_m = *o.radius_m;
-  if (o.left_radius_m) t.left_nominal_radius_m = *o.left_radius_m;
-  if (o.right_radius_m) t.right_nominal_radius_m = *o.right_radius_m;
-  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  if (!(std::abs(t.rail_cant_rad) < 0.2)) {
-    throw CommandError{kExitUsage, "--cant-rad: must be within +/-0.2 rad"};
-  }
-  if (!positive(t.rail_gauge_m) || t.rail_gauge_m > 2.0) {
-    throw CommandError{kExitUsage, "--rail-gauge-m: must be in (0, 2] m"};
-  }
-  if (!positive(t.flange_back_distance_m) || t.flange_back_distance_m >= t.rail_gauge_m) {
-    throw CommandError{kExitUsage,
-                       "--flange-back-distance-m: must be positive and below the gauge"};
-  }
-  if (!positive(t.left_nominal_radius_m) || !positive(t.right_nominal_radius_m) ||
-      t.left_nominal_radius_m > 1.0 || t.right_nominal_radius_m > 1.0) {
-    throw CommandError{kExitUsage, "--nominal-radius-m: must be in (0, 1] m"};
-  }
-  if (!(t.gauge_depth_m >= 0 && t.gauge_depth_m < 0.05)) {
-    throw CommandError{kExitUsage, "--gauge-depth-m: must be in [0, 0.05) m"};
-  }
-  return t;
-}
-
-json PointJson(const geometry::SideContact& s) {
-  json j = {{"rolling_radius_m", s.main.rolling_radius_m},
-            {"contact_angle_rad", s.main.contact_angle_rad},
-            {"wheel_y_m", s.main.wheel_y_m},
-            {"rail_y_m", s.main.rail_y_m},
-            {"wheel_transverse_radius_m", std::isfinite(s.main.wheel_transverse_radius_m)
-                                              ? json(s.main.wheel_transverse_radius_m)
-                                              : json(nullptr)},
-            {"rail_transverse_radius_m", std::isfinite(s.main.rail_transverse_radius_m)
-                                             ? json(s.main.rail_transverse_radius_m)
-                                             : json(nullptr)},
-            {"tape_line_distance_m", s.main.tape_line_distance_m},
-            {"flange_contact", s.main.flange_contact},
-            {"two_point", s.two_point}};
-  if (s.two_point) {
-    j["second"] = {{"rolling_radius_m", s.others[0].rolling_radius_m},
-                   {"contact_angle_rad", s.others[0].contact_angle_rad},
-                   {"wheel_y_m", s.others[0].wheel_y_m},
-                   {"rail_y_m", s.others[0].rail_y_m},
-                   {"gap_m", s.others[0].gap_m}};
+json PointJson(const v1::ContactPoint& s) {
+  auto radius = [](double r) { return std::isfinite(r) ? json(r) : json(nullptr); };
+  json j = {{"rolling_radius_m", s.rolling_radius_m()},
+            {"contact_angle_rad", s.contact_angle_rad()},
+            {"wheel_y_m", s.wheel_y_m()},
+            {"rail_y_m", s.rail_y_m()},
+            {"wheel_transverse_radius_m", radius(s.wheel_transverse_radius_m())},
+            {"rail_transverse_radius_m", radius(s.rail_transverse_radius_m())},
+            {"tape_line_distance_m", s.tape_line_distance_m()},
+            {"flange_contact", s.flange_contact()},
+            {"two_point", s.two_point()}};
+  if (s.two_point()) {
+    j["second"] = {{"rolling_radius_m", s.second().rolling_radius_m()},
+                   {"contact_angle_rad", s.second().contact_angle_rad()},
+                   {"wheel_y_m", s.second().wheel_y_m()},
+                   {"rail_y_m", s.second().rail_y_m()},
+                   {"gap_m", s.second().gap_m()}};
   }
   return j;
 }
 
-Figure GeometryFigure(const geometry::ContactTable& t, const std::string& title) {
+Figure GeometryFigure(const v1::ComputeContactGeometryResponse& t, const std::string& title) {
   Figure f;
   f.title = title;
   f.columns = 2;
   auto series = [&](const char* name, const char* color, auto value, bool dashed = false) {
     Series s{name, color, {}, {}, dashed};
     for (const auto& r : t.rows()) {
-      s.x.push_back(r.y_w_m * 1e3);
+      s.x.push_back(r.y_w_m() * 1e3);
       s.y.push_back(value(r));
     }
     return s;
@@ -130,9 +89,9 @@ Figure GeometryFigure(const geometry::ContactTable& t, const std::string& title)
               false,
               "own frame: 0 at the taping line"};
   wheel.series = {
-      series("left", "#1f77b4", [](const auto& r) { return r.left.main.wheel_y_m * 1e3; }),
+      series("left", "#1f77b4", [](const auto& r) { return r.left().wheel_y_m() * 1e3; }),
       series(
-          "right", "#d62728", [](const auto& r) { return r.right.main.wheel_y_m * 1e3; }, true)};
+          "right", "#d62728", [](const auto& r) { return r.right().wheel_y_m() * 1e3; }, true)};
   Panel rail{"Contact position on the rail (Fig. 8)",
              "wheelset lateral shift y_w (mm)",
              "rail profile y (mm)",
@@ -141,9 +100,9 @@ Figure GeometryFigure(const geometry::ContactTable& t, const std::string& title)
              false,
              "own frame: 0 on the head's centre line"};
   rail.series = {
-      series("left", "#1f77b4", [](const auto& r) { return r.left.main.rail_y_m * 1e3; }),
+      series("left", "#1f77b4", [](const auto& r) { return r.left().rail_y_m() * 1e3; }),
       series(
-          "right", "#d62728", [](const auto& r) { return r.right.main.rail_y_m * 1e3; }, true)};
+          "right", "#d62728", [](const auto& r) { return r.right().rail_y_m() * 1e3; }, true)};
   Panel radii{"Rolling radius difference (Fig. 9)",
               "wheelset lateral shift y_w (mm)",
               "delta r = r_left - r_right (mm)",
@@ -151,7 +110,7 @@ Figure GeometryFigure(const geometry::ContactTable& t, const std::string& title)
               {},
               false,
               ""};
-  radii.series = {series("delta r", "#2ca02c", [](const auto& r) { return r.delta_r_m * 1e3; })};
+  radii.series = {series("delta r", "#2ca02c", [](const auto& r) { return r.delta_r_m() * 1e3; })};
   Panel angles{"Contact angles (Fig. 9)",
                "wheelset lateral shift y_w (mm)",
                "contact angle (deg)",
@@ -161,9 +120,9 @@ Figure GeometryFigure(const geometry::ContactTable& t, const std::string& title)
                ""};
   constexpr double kDeg = 180.0 / 3.14159265358979;
   angles.series = {
-      series("left", "#1f77b4", [](const auto& r) { return r.left.main.contact_angle_rad * kDeg; }),
+      series("left", "#1f77b4", [](const auto& r) { return r.left().contact_angle_rad() * kDeg; }),
       series(
-          "right", "#d62728", [](const auto& r) { return r.right.main.contact_angle_rad * kDeg; },
+          "right", "#d62728", [](const auto& r) { return r.right().contact_angle_rad() * kDeg; },
           true)};
   Panel roll{"Wheelset roll angle (Fig. 9)",
              "wheelset lateral shift y_w (mm)",
@@ -172,7 +131,7 @@ Figure GeometryFigure(const geometry::ContactTable& t, const std::string& title)
              {},
              false,
              ""};
-  roll.series = {series("roll", "#9467bd", [](const auto& r) { return r.roll_rad * 1e3; })};
+  roll.series = {series("roll", "#9467bd", [](const auto& r) { return r.roll_rad() * 1e3; })};
   Panel rolling{"Rolling radii (Fig. 9)",
                 "wheelset lateral shift y_w (mm)",
                 "rolling radius (mm)",
@@ -181,81 +140,80 @@ Figure GeometryFigure(const geometry::ContactTable& t, const std::string& title)
                 false,
                 ""};
   rolling.series = {
-      series("left", "#1f77b4", [](const auto& r) { return r.left.main.rolling_radius_m * 1e3; }),
+      series("left", "#1f77b4", [](const auto& r) { return r.left().rolling_radius_m() * 1e3; }),
       series(
-          "right", "#d62728", [](const auto& r) { return r.right.main.rolling_radius_m * 1e3; },
+          "right", "#d62728", [](const auto& r) { return r.right().rolling_radius_m() * 1e3; },
           true)};
   f.panels = {wheel, rail, rolling, radii, angles, roll};
   return f;
 }
 
-void RunGeometry(const GeometryOptionsCli& o) {
-  const geometry::TrackSetup track = Setup(o);
+v1::ComputeContactGeometryRequest GeometryRequest(const GeometryOptionsCli& o, bool local) {
+  // Zero is the API's "unset" here, and the smoothing is in mm: refused as the option says.
   if (!(o.max_shift_m > 0 && o.max_shift_m <= 0.05)) {
     throw CommandError{kExitUsage, "--max-shift-m: must be in (0, 0.05] m"};
   }
   if (!(o.shift_step_m >= 1e-6 && o.shift_step_m <= o.max_shift_m)) {
     throw CommandError{kExitUsage, "--shift-step-m: must be in [1e-6 m, max shift]"};
   }
-  if (o.max_shift_m / o.shift_step_m > 20000) {
-    throw CommandError{kExitUsage, "--shift-step-m: at most 20000 shifts on each side"};
-  }
   if (!(o.smooth_mm >= 0 && o.smooth_mm <= 50)) {
     throw CommandError{kExitUsage, "--smooth-mm: must be in [0, 50] mm"};
   }
-  using profile::ProfileKind;
-  const auto lw = LoadProfile(o.Wheel(true), ProfileKind::kWheel, "--wheel");
-  const auto rw = LoadProfile(o.Wheel(false), ProfileKind::kWheel, "--wheel");
-  const auto lr = LoadProfile(o.Rail(true), ProfileKind::kRail, "--rail");
-  const auto rr = LoadProfile(o.Rail(false), ProfileKind::kRail, "--rail");
-  geometry::GeometryOptions options;
-  options.max_shift_m = o.max_shift_m;
-  options.shift_step_m = o.shift_step_m;
-  options.smoothing.cutoff_wavelength_m = o.smooth_mm * 1e-3;
-  options.wheelset_roll = !o.no_roll;
-  const geometry::WheelsetGeometry g(lw, rw, lr, rr, track, options);
-  const geometry::ContactTable t = g.CalcTable();
-  std::vector<double> ys, dr;
-  for (const auto& r : t.rows()) {
-    ys.push_back(r.y_w_m);
-    dr.push_back(r.delta_r_m);
-  }
-  const auto amps = geometry::ConicityAmplitudes(o.max_shift_m);
-  const auto con = geometry::EquivalentConicity(ys, dr, amps);
+  v1::ComputeContactGeometryRequest r;
+  o.SetProfiles(local, r.mutable_left_wheel(), r.mutable_right_wheel(), r.mutable_left_rail(),
+                r.mutable_right_rail());
+  *r.mutable_track() = o.Track();
+  r.set_max_shift_m(o.max_shift_m);
+  r.set_shift_step_m(o.shift_step_m);
+  r.set_hold_level(o.no_roll);
+  r.set_smoothing_wavelength_m(o.smooth_mm * 1e-3);
+  if (o.left_radius_m) r.set_left_nominal_radius_m(*o.left_radius_m);
+  if (o.right_radius_m) r.set_right_nominal_radius_m(*o.right_radius_m);
+  return r;
+}
+
+void RunGeometry(const GlobalOptions& global, const GeometryOptionsCli& o) {
+  const v1::ComputeContactGeometryRequest request = GeometryRequest(o, !DaemonNamed(global.server));
+  const auto t = CallOrLocal(
+      global, &v1::Wheelwear::Stub::ComputeContactGeometry, request,
+      [](const v1::ComputeContactGeometryRequest& q, v1::ComputeContactGeometryResponse* a) {
+        return api::ComputeContactGeometry(q, api::BuiltinProfiles(), a);
+      });
+  const std::string& lw = o.Wheel(true);
+  const std::string& lr = o.Rail(true);
   if (!o.plot.empty()) {
     std::string error;
-    if (!WriteSvg(
-            GeometryFigure(t, "Wheel/rail constraint functions: " + lw.name + " on " + lr.name),
-            o.plot, &error)) {
+    if (!WriteSvg(GeometryFigure(t, "Wheel/rail constraint functions: " + lw + " on " + lr), o.plot,
+                  &error)) {
       throw CommandError{kExitUsage, error};
     }
   }
   if (o.format == "json") {
     json rows = json::array();
     for (const auto& r : t.rows()) {
-      rows.push_back({{"y_w_m", r.y_w_m},
-                      {"roll_rad", r.roll_rad},
-                      {"vertical_m", r.vertical_m},
-                      {"delta_r_m", r.delta_r_m},
-                      {"left", PointJson(r.left)},
-                      {"right", PointJson(r.right)}});
+      rows.push_back({{"y_w_m", r.y_w_m()},
+                      {"roll_rad", r.roll_rad()},
+                      {"vertical_m", r.vertical_m()},
+                      {"delta_r_m", r.delta_r_m()},
+                      {"left", PointJson(r.left())},
+                      {"right", PointJson(r.right())}});
     }
     json conicity = json::array();
-    for (size_t i = 0; i < amps.size(); ++i) {
-      if (std::isfinite(con[i])) {
-        conicity.push_back({{"amplitude_m", amps[i]}, {"conicity", con[i]}});
-      }
+    for (const auto& c : t.equivalent_conicity()) {
+      conicity.push_back({{"amplitude_m", c.amplitude_m()}, {"conicity", c.conicity()}});
     }
-    auto onset = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
-    json out = {{"wheel", {{"left", lw.name}, {"right", rw.name}}},
-                {"rail", {{"left", lr.name}, {"right", rr.name}}},
+    auto onset = [](double v) { return std::isnan(v) ? json(nullptr) : json(v); };
+    const v1::TrackGeometry& track = t.track();
+    auto radius = [&](double own) { return own != 0 ? own : track.nominal_rolling_radius_m(); };
+    json out = {{"wheel", {{"left", lw}, {"right", o.Wheel(false)}}},
+                {"rail", {{"left", lr}, {"right", o.Rail(false)}}},
                 {"track",
-                 {{"rail_cant_rad", track.rail_cant_rad},
-                  {"rail_gauge_m", track.rail_gauge_m},
-                  {"gauge_depth_m", track.gauge_depth_m},
-                  {"flange_back_distance_m", track.flange_back_distance_m},
-                  {"left_nominal_radius_m", track.left_nominal_radius_m},
-                  {"right_nominal_radius_m", track.right_nominal_radius_m}}},
+                 {{"rail_cant_rad", track.rail_cant_rad()},
+                  {"rail_gauge_m", track.rail_gauge_m()},
+                  {"gauge_depth_m", track.gauge_depth_m()},
+                  {"flange_back_distance_m", track.wheelset_gauge_m()},
+                  {"left_nominal_radius_m", radius(request.left_nominal_radius_m())},
+                  {"right_nominal_radius_m", radius(request.right_nominal_radius_m())}}},
                 {"rows", rows},
                 {"flange_contact_onset_m",
                  {{"left", onset(t.flange_contact_onset_left_m())},
@@ -273,13 +231,12 @@ void RunGeometry(const GeometryOptionsCli& o) {
       "right_wheel_transverse_radius_m,right_rail_transverse_radius_m,right_tape_line_distance_m,"
       "right_flange_contact,right_two_point\n");
   for (const auto& r : t.rows()) {
-    std::printf("%.6g,%.8g,%.8g,%.8g", r.y_w_m, r.roll_rad, r.vertical_m, r.delta_r_m);
-    for (const auto* s : {&r.left, &r.right}) {
-      std::printf(",%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%d,%d", s->main.rolling_radius_m,
-                  s->main.contact_angle_rad, s->main.wheel_y_m, s->main.rail_y_m,
-                  s->main.wheel_transverse_radius_m, s->main.rail_transverse_radius_m,
-                  s->main.tape_line_distance_m, s->main.flange_contact ? 1 : 0,
-                  s->two_point ? 1 : 0);
+    std::printf("%.6g,%.8g,%.8g,%.8g", r.y_w_m(), r.roll_rad(), r.vertical_m(), r.delta_r_m());
+    for (const auto* s : {&r.left(), &r.right()}) {
+      std::printf(",%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%d,%d", s->rolling_radius_m(),
+                  s->contact_angle_rad(), s->wheel_y_m(), s->rail_y_m(),
+                  s->wheel_transverse_radius_m(), s->rail_transverse_radius_m(),
+                  s->tape_line_distance_m(), s->flange_contact() ? 1 : 0, s->two_point() ? 1 : 0);
     }
     std::printf("\n");
   }
@@ -331,25 +288,23 @@ void RunConicity(const std::string& file, const std::string& format, double y0_m
     }
   }
   const double range = std::min(-ys.front(), ys.back());
-  const auto amps = geometry::ConicityAmplitudes(std::max(range, 1.5e-3) + 1e-3);
-  const auto con = geometry::EquivalentConicity(ys, dr, amps);
+  const std::vector<v1::ConicityPoint> con =
+      api::EquivalentConicity(ys, dr, std::max(range, 1.5e-3) + 1e-3);
   if (format == "json") {
     json out = json::array();
-    for (size_t i = 0; i < amps.size(); ++i) {
-      if (std::isfinite(con[i])) out.push_back({{"amplitude_m", amps[i]}, {"conicity", con[i]}});
+    for (const auto& c : con) {
+      out.push_back({{"amplitude_m", c.amplitude_m()}, {"conicity", c.conicity()}});
     }
     std::cout << out.dump() << "\n";
     return;
   }
   std::printf("amplitude_mm,equivalent_conicity\n");
-  for (size_t i = 0; i < amps.size(); ++i) {
-    if (std::isfinite(con[i])) std::printf("%.2f,%.4f\n", amps[i] * 1e3, con[i]);
-  }
+  for (const auto& c : con) std::printf("%.2f,%.4f\n", c.amplitude_m() * 1e3, c.conicity());
 }
 
 }  // namespace
 
-void RegisterGeometryCommands(CLI::App& app) {
+void RegisterGeometryCommands(CLI::App& app, const GlobalOptions& global) {
   auto o = std::make_shared<GeometryOptionsCli>();
   auto* geo = app.add_subcommand(
       "geometry",
@@ -378,7 +333,14 @@ void RegisterGeometryCommands(CLI::App& app) {
       "the left flange. Wheel and rail positions are in each profile's own frame.\n"
       "Example:\n  wheelwear geometry --wheel aar-1in20 --rail rail-132re --format json --plot "
       "fig8.svg");
-  geo->callback([o]() { RunGeometry(*o); });
+  geo->callback([&global, o]() {
+    try {
+      RunGeometry(global, *o);
+    } catch (CommandError& e) {
+      e.message = o->InOptionWords(e.message);
+      throw;
+    }
+  });
 
   auto file = std::make_shared<std::string>();
   auto format = std::make_shared<std::string>("csv");
@@ -405,9 +367,8 @@ void RegisterGeometryCommands(CLI::App& app) {
   auto* builtin = profiles->add_subcommand("builtin", "List the built-in profiles");
   builtin->footer("Example:\n  wheelwear profiles builtin");
   builtin->callback([]() {
-    for (const auto& name : profile::BuiltinProfileNames()) {
-      const auto p = profile::BuiltinProfile(name);
-      std::printf("%-11s %-5s %s\n", name.c_str(), profile::KindName(p->kind), p->source.c_str());
+    for (const v1::Profile& p : api::BuiltinProfileList()) {
+      std::printf("%-11s %-5s %s\n", p.name().c_str(), api::KindName(p.kind()), p.source().c_str());
     }
   });
   struct ShowOptions {
@@ -427,32 +388,29 @@ void RegisterGeometryCommands(CLI::App& app) {
       "Examples:\n  wheelwear profiles show s1002 --format txt > s1002.txt\n"
       "  wheelwear profiles show worn.prw --kind wheel --format miniprof > worn.whl");
   show->callback([so]() {
-    std::optional<profile::Profile> p = profile::BuiltinProfile(so->name);
-    if (!p) {
+    v1::Profile p;
+    if (!api::BuiltinProfile(so->name, &p)) {
       if (!std::filesystem::is_regular_file(so->name)) {
         throw CommandError{kExitUsage, "no built-in profile or file named '" + so->name +
                                            "' (see wheelwear profiles builtin)"};
       }
       if (so->kind.empty()) throw CommandError{kExitUsage, "--kind: wheel or rail, for a file"};
-      wheelwear::v1::Profile read;
       ThrowUnlessOk(api::ReadProfileFile(
-          so->name,
-          so->kind == "rail" ? wheelwear::v1::PROFILE_KIND_RAIL : wheelwear::v1::PROFILE_KIND_WHEEL,
-          so->name, &read));
-      p = api::ProfileFromProto(read, api::KindFromProto(read.kind()));
+          so->name, so->kind == "rail" ? v1::PROFILE_KIND_RAIL : v1::PROFILE_KIND_WHEEL, so->name,
+          &p));
     }
     if (so->format == "json") {
-      std::cout << json{{"name", p->name},
-                        {"kind", profile::KindName(p->kind)},
-                        {"source", p->source},
-                        {"y_m", p->y_m},
-                        {"z_m", p->z_m}}
+      std::cout << json{{"name", p.name()},
+                        {"kind", api::KindName(p.kind())},
+                        {"source", p.source()},
+                        {"y_m", std::vector<double>(p.y_m().begin(), p.y_m().end())},
+                        {"z_m", std::vector<double>(p.z_m().begin(), p.z_m().end())}}
                        .dump()
                 << "\n";
     } else {
-      const auto out_format = so->format == "txt" ? profile::ProfileFormat::kText
-                                                  : *profile::FormatFromName(so->format);
-      std::cout << profile::FormatProfile(*p, out_format);
+      std::string text;
+      ThrowUnlessOk(api::FormatProfile(p, so->format, &text));
+      std::cout << text;
     }
   });
 
@@ -484,42 +442,31 @@ void RegisterGeometryCommands(CLI::App& app) {
       "equivalent_conicity_3mm (docs/model.md, \"Wheel measures\").\n"
       "Example:\n  wheelwear profiles measure s1002 --rail uic60 --json");
   measure->callback([mo]() {
-    const profile::Profile wheel = LoadProfile(mo->name, profile::ProfileKind::kWheel, "PROFILE");
-    const std::optional<profile::Profile> reference =
+    const v1::Profile wheel = LoadProfile(mo->name, v1::PROFILE_KIND_WHEEL, "PROFILE");
+    const std::optional<v1::Profile> reference =
         mo->reference.empty()
             ? std::nullopt
-            : std::optional(LoadProfile(mo->reference, profile::ProfileKind::kWheel, "--new"));
-    const profile::Profile* ref = reference ? &*reference : nullptr;
-    profile::WheelMeasures en, aar;
-    for (auto [m, is_aar] : {std::pair{&en, false}, std::pair{&aar, true}}) {
-      if (auto e = profile::MeasureWheel(wheel, profile::GaugeSettings(wheel, is_aar), m, ref)) {
-        throw CommandError{kExitUsage, mo->name + ": cannot be measured: " + *e};
-      }
-    }
-    const bool family_aar = mo->family.empty() ? profile::IsAarWheel(wheel) : mo->family == "aar";
-    json out = {{"profile", wheel.name},
-                {"family", family_aar ? "aar" : "en"},
-                {"sh_m", en.flange_height_m},
-                {"sd_m", en.flange_thickness_m},
-                {"qr_m", en.flange_slope_m},
-                {"aar_flange_height_m", aar.flange_height_m},
-                {"aar_flange_thickness_m", aar.flange_thickness_m},
-                {"hollow_m", (family_aar ? aar : en).hollow_m},
-                {"vertical_flange_m", aar.vertical_flange_m}};
-    if (!mo->rail.empty()) {
-      const profile::Profile rail = LoadProfile(mo->rail, profile::ProfileKind::kRail, "--rail");
-      // The family's track: EN 15302's set-up for EN wheels, the thesis' US one for AAR wheels.
-      GeometryOptionsCli setup;
-      setup.setup = family_aar ? "thesis" : "en";
-      const geometry::WheelsetGeometry g(wheel, wheel, rail, rail, Setup(setup), {});
-      std::vector<double> ys, dr;
-      const geometry::ContactTable table = g.CalcTable();
-      for (const auto& r : table.rows()) {
-        ys.push_back(r.y_w_m);
-        dr.push_back(r.delta_r_m);
-      }
-      const double c = geometry::EquivalentConicity(ys, dr, {3e-3}).at(0);
-      out["equivalent_conicity_3mm"] = std::isfinite(c) ? json(c) : json(nullptr);
+            : std::optional(LoadProfile(mo->reference, v1::PROFILE_KIND_WHEEL, "--new"));
+    const std::optional<v1::Profile> rail =
+        mo->rail.empty() ? std::nullopt
+                         : std::optional(LoadProfile(mo->rail, v1::PROFILE_KIND_RAIL, "--rail"));
+    api::WheelProfileMeasures m;
+    const Status s = api::MeasureWheelProfile(
+        wheel, reference ? &*reference : nullptr, rail ? &*rail : nullptr,
+        mo->family.empty() ? std::nullopt : std::optional(mo->family == "aar"), &m);
+    if (!s.ok()) throw CommandError{kExitUsage, mo->name + ": cannot be measured: " + s.message()};
+    const v1::WheelMeasures& own = m.aar_family ? m.aar : m.en;
+    json out = {{"profile", wheel.name()},
+                {"family", m.aar_family ? "aar" : "en"},
+                {"sh_m", m.en.flange_height_m()},
+                {"sd_m", m.en.flange_thickness_m()},
+                {"qr_m", m.en.flange_slope_m()},
+                {"aar_flange_height_m", m.aar.flange_height_m()},
+                {"aar_flange_thickness_m", m.aar.flange_thickness_m()},
+                {"hollow_m", own.hollow_m()},
+                {"vertical_flange_m", m.aar.vertical_flange_m()}};
+    if (rail) {
+      out["equivalent_conicity_3mm"] = m.conicity_3mm ? json(*m.conicity_3mm) : json(nullptr);
     }
     if (mo->json) {
       std::cout << out.dump() << "\n";

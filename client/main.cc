@@ -38,7 +38,7 @@ int Main(int argc, char** argv) {
   RegisterServerCommands(app, global);
   RegisterContactCommand(app, global);
   RegisterWheelsetContactCommand(app, global);
-  RegisterGeometryCommands(app);
+  RegisterGeometryCommands(app, global);
   RegisterRunCommand(app);
   RegisterJobCommands(app, global);
   RegisterSweepCommands(app, global);

@@ -28,25 +28,11 @@ struct WheelsetContactOptions : WheelsetOptions {
   std::string format = "text";
 };
 
-v1::ProfileRef Ref(const std::string& arg, v1::ProfileKind kind) {
-  v1::ProfileRef ref;
-  ThrowUnlessOk(api::ProfileRefOf(arg, kind, &ref));
-  return ref;
-}
-
-v1::EvaluateWheelsetContactRequest Request(const WheelsetContactOptions& o) {
+v1::EvaluateWheelsetContactRequest Request(const WheelsetContactOptions& o, bool local) {
   v1::EvaluateWheelsetContactRequest r;
-  *r.mutable_left_wheel() = Ref(o.Wheel(true), v1::PROFILE_KIND_WHEEL);
-  *r.mutable_right_wheel() = Ref(o.Wheel(false), v1::PROFILE_KIND_WHEEL);
-  *r.mutable_left_rail() = Ref(o.Rail(true), v1::PROFILE_KIND_RAIL);
-  *r.mutable_right_rail() = Ref(o.Rail(false), v1::PROFILE_KIND_RAIL);
-  v1::TrackGeometry* t = r.mutable_track();
-  if (o.setup == "en") *t = api::EuropeanTrackGeometry();  // as `wheelwear geometry --setup en`
-  if (o.cant_rad) t->set_rail_cant_rad(*o.cant_rad);
-  if (o.gauge_m) t->set_rail_gauge_m(*o.gauge_m);
-  if (o.gauge_depth_m) t->set_gauge_depth_m(*o.gauge_depth_m);
-  if (o.flange_back_m) t->set_wheelset_gauge_m(*o.flange_back_m);
-  if (o.radius_m) t->set_nominal_rolling_radius_m(*o.radius_m);
+  o.SetProfiles(local, r.mutable_left_wheel(), r.mutable_right_wheel(), r.mutable_left_rail(),
+                r.mutable_right_rail());
+  *r.mutable_track() = o.Track();
   if (o.flange_back_y_m) r.set_flange_back_y_m(*o.flange_back_y_m);
   if (o.profile_smoothing_m) r.set_profile_smoothing_m(*o.profile_smoothing_m);
   r.set_shift_m(o.shift_m);
@@ -88,7 +74,7 @@ void PrintText(const v1::EvaluateWheelsetContactResponse& r) {
 }
 
 void RunWheelsetContact(const WheelsetContactOptions& o, const GlobalOptions& global) {
-  const v1::EvaluateWheelsetContactRequest request = Request(o);
+  const v1::EvaluateWheelsetContactRequest request = Request(o, !DaemonNamed(global.server));
   const auto response = CallOrLocal(
       global, &v1::Wheelwear::Stub::EvaluateWheelsetContact, request,
       [](const v1::EvaluateWheelsetContactRequest& r, v1::EvaluateWheelsetContactResponse* out) {
@@ -152,7 +138,14 @@ void RegisterWheelsetContactCommand(CLI::App& app, const GlobalOptions& global) 
       "the left, yawed 5 mrad, on its flange:\n"
       "  wheelwear wheelset-contact --shift-m 0.008 --yaw-rad 0.005 --vertical-load-n 60000 \\\n"
       "    --speed-m-per-s 20 --format json");
-  cmd->callback([o, &global]() { RunWheelsetContact(*o, global); });
+  cmd->callback([o, &global]() {
+    try {
+      RunWheelsetContact(*o, global);
+    } catch (CommandError& e) {
+      e.message = o->InOptionWords(e.message);
+      throw;
+    }
+  });
 }
 
 }  // namespace wheelwear::client

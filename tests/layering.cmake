@@ -1,6 +1,6 @@
 # The direction of dependencies, folder by folder: base <- sim <- api <- storage, server,
 # client, and proto (the API) <- api, storage, server, client; sim/ includes no service
-# layer, storage/ no gRPC, server/ and client/ not each other.
+# layer, storage/ no gRPC, server/ and client/ not each other, client/ not sim/ (only api/).
 set(bad "")
 set(include "^[ \t]*#[ \t]*include[ \t]*[<\"]")
 
@@ -32,9 +32,8 @@ forbid(storage "grpc|grpcpp|server/|client/")
 # The daemon and the CLI are siblings; the CLI reaches storage only through the daemon.
 forbid(server "client/")
 forbid(client "server/|storage/")
-# The CLI reaches the physics through api/ (issue 20); the geometry and profile commands are the
-# last that do not yet.
-forbid(client "sim/" geometry_commands.cc)
+# The CLI reaches the physics only through api/, in the API's messages.
+forbid(client "sim/")
 # The fuzz targets reach the parsers where the daemon and the CLI reach them, not through the CLI.
 forbid(fuzz "client/")
 

@@ -280,10 +280,14 @@ TEST(CliGeometry, ErrorsExitTwoWithOneLine) {
   std::ofstream(bad) << "0 0\n1 nan\n";
   for (const auto& [args, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
            {{"geometry", "--wheel", bad}, "line 2: 'nan' is not finite"},
-           {{"geometry", "--wheel", "uic60"}, "uic60 is a rail profile, not a wheel"},
-           {{"geometry", "--rail", "/no/such/file"}, "cannot read /no/such/file"},
+           {{"geometry", "--wheel", "uic60"}, "--wheel: 'uic60' is a rail profile, not a wheel"},
+           {{"geometry", "--left-rail", "s1002"}, "--left-rail: 's1002' is a wheel profile"},
+           {{"geometry", "--rail", "/no/such/file"},
+            "--rail: no built-in profile or file named '/no/such/file'"},
            {{"geometry", "--max-shift-m", "0"}, "--max-shift-m"},
-           {{"geometry", "--flange-back-distance-m", "2"}, "--flange-back-distance-m"},
+           {{"geometry", "--flange-back-distance-m", "2"},
+            "--flange-back-distance-m: must be positive and below the rail gauge (got 2)"},
+           {{"geometry", "--smooth-mm", "60"}, "--smooth-mm: must be in [0, 50] mm"},
            {{"geometry", "--format", "xml"}, "--format"},
            {{"profiles", "show", "nope"}, "no built-in profile or file named 'nope'"}}) {
     const auto r = Cli(args);

@@ -210,6 +210,70 @@ TEST_F(DaemonTest, TheContactCommandWritesTheSameThroughTheDaemonAsInProcess) {
   EXPECT_THAT(bad_served.err, HasSubstr("exact_elements_across: must be 0 or 2-100"));
 }
 
+// `wheelwear geometry` asks ComputeContactGeometry: through the daemon (--server) it writes what it
+// writes in process, byte for byte, for the table, the JSON (two-point rows with their second
+// point, each wheel's own radius, no smoothing) and the plot; bad input is named as the option.
+TEST_F(DaemonTest, TheGeometryCommandWritesTheSameThroughTheDaemonAsInProcess) {
+  const std::vector<std::string> remote = {"--server", daemon_->address()};
+  auto run = [&](std::vector<std::string> args, bool served) {
+    args.insert(args.begin(), "geometry");
+    if (served) args.insert(args.begin(), remote.begin(), remote.end());
+    return Cli(args);
+  };
+  const std::vector<std::vector<std::string>> cases = {
+      {"--wheel", "s1002", "--rail", "uic60", "--setup", "en", "--format", "json"},
+      {"--wheel", "heumann", "--left-nominal-radius-m", "0.42", "--right-nominal-radius-m", "0.418",
+       "--smooth-mm", "0", "--no-roll", "--format", "json"},
+      {"--no-roll", "--shift-step-m", "0.0005"}};
+  for (const auto& args : cases) {
+    const auto local = run(args, false);
+    const auto served = run(args, true);
+    ASSERT_EQ(local.exit_code, 0) << local.err;
+    ASSERT_EQ(served.exit_code, 0) << served.err;
+    EXPECT_EQ(local.out, served.out);
+  }
+  // S1002 on UIC60 runs onto its flange with the tread still touching: two-point rows, whose
+  // second point lies elsewhere on the wheel.
+  const auto j = nlohmann::json::parse(run(cases[0], true).out);
+  int two_point = 0;
+  for (const auto& row : j.at("rows")) {
+    for (const char* side : {"left", "right"}) {
+      const auto& p = row.at(side);
+      if (!p.at("two_point").get<bool>()) continue;
+      ++two_point;
+      EXPECT_GE(p.at("second").at("gap_m").get<double>(), 0.0);
+      EXPECT_NE(p.at("second").at("wheel_y_m").get<double>(), p.at("wheel_y_m").get<double>());
+    }
+  }
+  EXPECT_GT(two_point, 0);
+  // Each wheel's own radius is the one used, and echoed.
+  const auto own = nlohmann::json::parse(run(cases[1], true).out);
+  EXPECT_DOUBLE_EQ(own.at("track").at("left_nominal_radius_m").get<double>(), 0.42);
+  EXPECT_DOUBLE_EQ(own.at("track").at("right_nominal_radius_m").get<double>(), 0.418);
+  const auto alike = nlohmann::json::parse(
+      run({"--wheel", "heumann", "--smooth-mm", "0", "--no-roll", "--format", "json"}, true).out);
+  // Held level, the wheels touch where they would with equal radii: every row's radius
+  // difference is larger by the wheels' own 2 mm.
+  for (size_t i = 0; i < alike.at("rows").size(); i += 30) {
+    EXPECT_NEAR(own.at("rows").at(i).at("delta_r_m").get<double>() -
+                    alike.at("rows").at(i).at("delta_r_m").get<double>(),
+                0.002, 1e-12)
+        << i;
+  }
+
+  const std::string local_plot = (dir_.path() / "local.svg").string();
+  const std::string served_plot = (dir_.path() / "served.svg").string();
+  ASSERT_EQ(run({"--plot", local_plot}, false).exit_code, 0);
+  ASSERT_EQ(run({"--plot", served_plot}, true).exit_code, 0);
+  EXPECT_THAT(Slurp(local_plot), HasSubstr("<svg"));
+  EXPECT_EQ(Slurp(local_plot), Slurp(served_plot));
+  for (bool served : {false, true}) {
+    const auto bad = run({"--rail-gauge-m", "3"}, served);
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_THAT(bad.err, HasSubstr("--rail-gauge-m: must be in (0.5, 2) m (got 3)")) << served;
+  }
+}
+
 // EvaluateContact answers what `wheelwear contact` prints for the same case.
 TEST_F(DaemonTest, EvaluateContactAnswersAsTheCli) {
   auto channel = grpc::CreateChannel(daemon_->address(), grpc::InsecureChannelCredentials());
@@ -347,6 +411,11 @@ TEST_F(DaemonTest, ComputeContactGeometryAnswersAsTheCli) {
             j.at("equivalent_conicity").size());
   EXPECT_DOUBLE_EQ(response.equivalent_conicity(0).conicity(),
                    j.at("equivalent_conicity").at(0).at("conicity").get<double>());
+  // The track used, every field set: the thesis' US set-up by default.
+  EXPECT_NEAR(response.track().rail_gauge_m(), 56.5 * 0.0254, 1e-9);
+  EXPECT_NEAR(response.track().wheelset_gauge_m(), 53.0 * 0.0254, 1e-9);
+  EXPECT_NEAR(response.track().nominal_rolling_radius_m(), 16.5 * 0.0254, 1e-9);
+  EXPECT_NEAR(response.track().rail_cant_rad(), std::atan(1.0 / 40), 1e-6);
 
   const auto refused = [&](const wheelwear::v1::ComputeContactGeometryRequest& bad) {
     grpc::ClientContext context;
