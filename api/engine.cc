@@ -457,10 +457,10 @@ JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& run_sink,
   return out;
 }
 
-Status RunSpec(const v1::JobSpec& spec, const ProfileLookup& lookup, const JobEventSink& sink,
+Status RunSpec(const v1::JobSpec& spec, const ProfileFinder& find, const JobEventSink& sink,
                JobRunOutcome* out) {
   simulation::Case c;
-  if (auto e = ToCase(spec, lookup, &c)) return Status::InvalidArgument(*e);
+  if (auto e = ToCase(spec, BuiltinsThen(find), &c)) return Status::InvalidArgument(*e);
   *out = RunJob(c, sink);
   return Status::Ok();
 }

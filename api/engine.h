@@ -56,8 +56,9 @@ JobRunOutcome RunJob(const simulation::Case& c, const JobEventSink& sink,
                      const JobCheckpoints& checkpoints = {});
 
 // A spec run to its end in this process as a daemon's worker runs it (`wheelwear run`): validated
-// and resolved first (INVALID_ARGUMENT naming the field), then its events to `sink`.
-Status RunSpec(const wheelwear::v1::JobSpec& spec, const ProfileLookup& lookup,
+// and resolved first, its profiles the built-ins and what `find` gives (INVALID_ARGUMENT naming
+// the field), then its events to `sink`.
+Status RunSpec(const wheelwear::v1::JobSpec& spec, const ProfileFinder& find,
                const JobEventSink& sink, JobRunOutcome* out);
 
 // The engine's checkpoint as stored, and back (for the case it was taken of; false when it does

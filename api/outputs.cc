@@ -13,9 +13,9 @@ namespace wheelwear::api {
 
 namespace v1 = wheelwear::v1;
 
-Status DescribeCase(const v1::JobSpec& spec, const ProfileLookup& lookup, CaseFacts* out) {
+Status DescribeCase(const v1::JobSpec& spec, const ProfileFinder& find, CaseFacts* out) {
   simulation::Case c;
-  if (auto e = ToCase(spec, lookup, &c)) return Status::InvalidArgument(*e);
+  if (auto e = ToCase(spec, BuiltinsThen(find), &c)) return Status::InvalidArgument(*e);
   CaseFacts& f = *out;
   f = {};
   f.wheel_profile = c.wheel.name;
@@ -58,10 +58,10 @@ Status DescribeCase(const v1::JobSpec& spec, const ProfileLookup& lookup, CaseFa
   return Status::Ok();
 }
 
-Status WheelGauge::Make(const v1::JobSpec& spec, const ProfileLookup& lookup,
+Status WheelGauge::Make(const v1::JobSpec& spec, const ProfileFinder& find,
                         std::unique_ptr<WheelGauge>* out) {
   auto c = std::make_unique<simulation::Case>();
-  if (auto e = ToCase(spec, lookup, c.get())) return Status::InvalidArgument(*e);
+  if (auto e = ToCase(spec, BuiltinsThen(find), c.get())) return Status::InvalidArgument(*e);
   out->reset(new WheelGauge(std::move(c)));
   return Status::Ok();
 }

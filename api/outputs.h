@@ -58,16 +58,16 @@ struct CaseFacts {
   double flange_contact_onset_m = 0;
 };
 
-// The spec validated and resolved (errors name the field, as ToCase's).
-Status DescribeCase(const wheelwear::v1::JobSpec& spec, const ProfileLookup& lookup,
-                    CaseFacts* out);
+// The spec validated and resolved, its profiles the built-ins and what `find` gives (errors name
+// the field, as ToCase's).
+Status DescribeCase(const wheelwear::v1::JobSpec& spec, const ProfileFinder& find, CaseFacts* out);
 
 // A case's wheels measured as the case gauges them (each against its own new profile, with the
 // case's measure settings) and against its life's limits: `watch` and `history --measures`.
 class WheelGauge {
  public:
-  // The spec validated and resolved (errors name the field, as ToCase's).
-  static Status Make(const wheelwear::v1::JobSpec& spec, const ProfileLookup& lookup,
+  // The spec validated and resolved, as DescribeCase's.
+  static Status Make(const wheelwear::v1::JobSpec& spec, const ProfileFinder& find,
                      std::unique_ptr<WheelGauge>* out);
   ~WheelGauge();
 

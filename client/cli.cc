@@ -49,10 +49,6 @@ api::ProfileFinder LocalProfileFiles(const std::filesystem::path& case_dir) {
   };
 }
 
-api::ProfileLookup LocalProfiles(const std::filesystem::path& case_dir) {
-  return api::BuiltinsThen(LocalProfileFiles(case_dir));
-}
-
 const std::string& WheelsetOptions::Wheel(bool left) const {
   const std::string& own = left ? left_wheel : right_wheel;
   return own.empty() ? wheel : own;

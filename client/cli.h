@@ -48,10 +48,8 @@ void ThrowUnlessOk(const wheelwear::Status& status);
 // The whole file, or CommandError{kExitUsage, "cannot read PATH"}.
 std::string ReadFileOrThrow(const std::string& path);
 
-// Profile files of any format beside a local case (names relative to the case file's folder);
-// and the case's profiles: built-in names first, then those files.
+// Profile files of any format beside a local case (names relative to the case file's folder).
 api::ProfileFinder LocalProfileFiles(const std::filesystem::path& case_dir);
-api::ProfileLookup LocalProfiles(const std::filesystem::path& case_dir);
 
 // A case's route file (route.file, relative to the case file's folder) read into the spec;
 // a bad one throws CommandError (exit 2) naming `case_file`.

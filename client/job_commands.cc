@@ -71,18 +71,15 @@ nlohmann::json ResultJson(const v1::Result& r) {
           {"wheels", wheels}};
 }
 
-// Profiles a stored job names, from the server (built-ins locally).
-api::ProfileLookup ServerProfiles(const Call& call) {
-  return api::BuiltinsThen(
-      [&call](const std::string& name, v1::ProfileKind) -> std::optional<v1::Profile> {
-        v1::GetProfileRequest request;
-        request.set_name(name);
-        v1::Profile stored;
-        if (!call.Try(&v1::Wheelwear::Stub::GetProfile, request, &stored).ok()) {
-          return std::nullopt;
-        }
-        return stored;
-      });
+// Profiles a stored job names, from the server (the api/ calls take built-ins first).
+api::ProfileFinder ServerProfiles(const Call& call) {
+  return [&call](const std::string& name, v1::ProfileKind) -> std::optional<v1::Profile> {
+    v1::GetProfileRequest request;
+    request.set_name(name);
+    v1::Profile stored;
+    if (!call.Try(&v1::Wheelwear::Stub::GetProfile, request, &stored).ok()) return std::nullopt;
+    return stored;
+  };
 }
 
 v1::Job GetJob(const Call& call, const std::string& id) {

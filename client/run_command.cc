@@ -72,7 +72,7 @@ void RunCase(const RunOptions& o) {
     spec.mutable_life()->set_threads(
         static_cast<std::uint32_t>(o.threads > 0 ? o.threads : base::UsableCores()));
   }
-  const api::ProfileLookup profiles = LocalProfiles(case_dir);
+  const api::ProfileFinder profiles = LocalProfileFiles(case_dir);
   api::CaseFacts facts;
   if (wheelwear::Status s = api::DescribeCase(spec, profiles, &facts); !s.ok()) {
     throw CommandError{kExitUsage, o.case_file + ": " + s.message()};
