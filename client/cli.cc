@@ -96,6 +96,15 @@ void WheelsetOptions::SetProfiles(bool local, wheelwear::v1::ProfileRef* left_wh
   }
 }
 
+void WheelsetOptions::RunInOptionWords(const std::function<void()>& command) const {
+  try {
+    command();
+  } catch (CommandError& e) {
+    e.message = InOptionWords(e.message);
+    throw;
+  }
+}
+
 std::string WheelsetOptions::InOptionWords(const std::string& message) const {
   const std::pair<const char*, std::string> options[] = {
       {"left_wheel", left_wheel.empty() ? "--wheel" : "--left-wheel"},

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -79,6 +80,8 @@ struct WheelsetOptions {
   // A request's error in the command's words: a leading field path that one of these options
   // sets ("left_wheel.name: ...", "track.rail_gauge_m: ...") named as the option.
   std::string InOptionWords(const std::string& message) const;
+  // Runs a command of these options, its errors in their words (InOptionWords).
+  void RunInOptionWords(const std::function<void()>& command) const;
 };
 void AddWheelsetOptions(CLI::App* command, WheelsetOptions* o);
 

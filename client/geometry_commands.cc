@@ -333,14 +333,7 @@ void RegisterGeometryCommands(CLI::App& app, const GlobalOptions& global) {
       "the left flange. Wheel and rail positions are in each profile's own frame.\n"
       "Example:\n  wheelwear geometry --wheel aar-1in20 --rail rail-132re --format json --plot "
       "fig8.svg");
-  geo->callback([&global, o]() {
-    try {
-      RunGeometry(global, *o);
-    } catch (CommandError& e) {
-      e.message = o->InOptionWords(e.message);
-      throw;
-    }
-  });
+  geo->callback([&global, o]() { o->RunInOptionWords([&] { RunGeometry(global, *o); }); });
 
   auto file = std::make_shared<std::string>();
   auto format = std::make_shared<std::string>("csv");

@@ -138,14 +138,7 @@ void RegisterWheelsetContactCommand(CLI::App& app, const GlobalOptions& global) 
       "the left, yawed 5 mrad, on its flange:\n"
       "  wheelwear wheelset-contact --shift-m 0.008 --yaw-rad 0.005 --vertical-load-n 60000 \\\n"
       "    --speed-m-per-s 20 --format json");
-  cmd->callback([o, &global]() {
-    try {
-      RunWheelsetContact(*o, global);
-    } catch (CommandError& e) {
-      e.message = o->InOptionWords(e.message);
-      throw;
-    }
-  });
+  cmd->callback([o, &global]() { o->RunInOptionWords([&] { RunWheelsetContact(*o, global); }); });
 }
 
 }  // namespace wheelwear::client
